@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.25)
+project(mbobs VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "State observers (Kalman filters) built on multibody models")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MBOBS_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
+option(MBOBS_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(MBOBS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(MBOBS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# Everything lands in build/bin and build/lib so that plugins sit in a known place
+# relative to the executable (build/lib/mbobs/plugins).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(MBOBS_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/lib/mbobs/plugins)
+include(GNUInstallDirs)
+set(MBOBS_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/mbobs/plugins)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
+find_package(CLI11 REQUIRED)
+
+add_library(mbobs_warnings INTERFACE)
+target_compile_options(mbobs_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual)
+if(MBOBS_WARNINGS_AS_ERRORS)
+  target_compile_options(mbobs_warnings INTERFACE -Werror)
+endif()
+if(MBOBS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(plugins/cmake/mbobsPlugin.cmake)
+
+add_subdirectory(core)
+
+# Every concrete model, sensor and filter is a plugin in its own folder.
+foreach(kind models sensors filters)
+  file(GLOB kind_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${kind}/*)
+  foreach(dir ${kind_dirs})
+    if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+      add_subdirectory(${dir})
+    endif()
+  endforeach()
+endforeach()
+
+add_subdirectory(cli)
+
+if(MBOBS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MBOBS_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

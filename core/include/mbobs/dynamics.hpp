@@ -1,0 +1,94 @@
+#pragma once
+/// The two shapes a dynamic formulation takes (spec §3):
+///  - an AccelerationSolver gives q̈ from (q, q̇, t) (matrix R, Lagrange–Baumgarte), and an
+///    integrator built on it advances the state;
+///  - a TimeStepper advances a consistent state by one step Δt; ALI3-P is only a stepper.
+/// Both are mutable per-run objects (they own their workspaces and, for ALI3-P, the
+/// multipliers λ and the previous acceleration). Create one per run; never share.
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "mbobs/model.hpp"
+#include "mbobs/state.hpp"
+
+namespace mbobs {
+
+/// What one step did; counted by estimators and reported as numerical health.
+struct StepReport {
+  int iterations = 0;       ///< Newton or fixed-point iterations
+  bool converged = true;    ///< false if the iteration limit was hit
+  double correctionNorm = 0.0;  ///< size of the last iterate change
+};
+
+class MBOBS_VISIBLE AccelerationSolver {
+public:
+  virtual ~AccelerationSolver();
+  virtual std::string name() const = 0;
+  virtual const Model& model() const = 0;
+  /// q̈ (n) consistent with the constraints at (q, q̇, t).
+  virtual void accelerations(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef qpp) = 0;
+  /// Generalized force (n) added to the model's Q in every evaluation: the force correction an
+  /// estimator accumulates (Qm of spec §6.9). Zero unless someone writes it.
+  virtual Eigen::VectorXd& extraForce() = 0;
+};
+
+class MBOBS_VISIBLE TimeStepper {
+public:
+  virtual ~TimeStepper();
+  virtual std::string name() const = 0;
+  virtual const Model& model() const = 0;
+  /// Forget internal history (ALI3-P: λ = 0 and previous q̈ = 0, spec §3.5).
+  virtual void reset() = 0;
+  /// Advance `state` (q, q̇, q̈, t) by dt seconds in place. The q̈ passed in is used as the
+  /// acceleration at the start of the step except where the method documents otherwise.
+  virtual StepReport step(State& state, double dt) = 0;
+  /// See AccelerationSolver::extraForce.
+  virtual Eigen::VectorXd& extraForce() = 0;
+  /// The accelerations this formulation gives at (q, q̇, t), for initial states.
+  virtual void accelerations(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef qpp) = 0;
+};
+
+/// Matrix-R formulation (spec §3.1): z̈ = (RᵀMR)⁻¹ Rᵀ(Q − M S c), q̈ = R z̈ + S c.
+MBOBS_VISIBLE std::unique_ptr<AccelerationSolver> makeMatrixR(const Model& model);
+
+struct BaumgarteOptions {
+  double epsilon = 1.0;  ///< damping ratio of the constraint stabilization
+  double omega = 10.0;   ///< natural frequency (rad/s)
+};
+/// Lagrange multipliers with Baumgarte stabilization (spec §3.2).
+MBOBS_VISIBLE std::unique_ptr<AccelerationSolver> makeLagrangeBaumgarte(
+    const Model& model, BaumgarteOptions options = {});
+
+struct TrapezoidalOptions {
+  double tolerance = 1e-10;  ///< on ‖Δq‖₂ between fixed-point passes
+  int maxIterations = 100;
+};
+/// Trapezoidal rule on the independent coordinates with a fixed-point iteration on z̈ and
+/// position/velocity problems for the dependent ones (spec §3.4).
+MBOBS_VISIBLE std::unique_ptr<TimeStepper> makeTrapezoidal(
+    std::unique_ptr<AccelerationSolver> solver, TrapezoidalOptions options = {});
+/// Forward Euler on the independent coordinates, then position, velocity and acceleration
+/// problems at the new state (spec §3.4).
+MBOBS_VISIBLE std::unique_ptr<TimeStepper> makeForwardEuler(
+    std::unique_ptr<AccelerationSolver> solver);
+
+struct Ali3pOptions {
+  double penalty = 1e9;      ///< α
+  double tolerance = 1e-10;  ///< on ‖Δq‖₂ of the Newton iteration
+  int maxIterations = 100;
+};
+/// Index-3 augmented Lagrangian with the trapezoidal rule, Newton–Raphson and mass-orthogonal
+/// projections of velocities and accelerations (ALI3-P, spec §3.5). Ignores the q̈ passed to
+/// step(): it integrates with its own previous projected acceleration (0 after reset()).
+MBOBS_VISIBLE std::unique_ptr<TimeStepper> makeAli3p(const Model& model, Ali3pOptions options = {});
+
+/// Named formulations for the command line and experiment files: "ali3p", "matrixr"
+/// (matrix R + trapezoidal), "matrixr-euler", "lagrange-baumgarte" (+ trapezoidal).
+/// Throws InputError listing the names for an unknown one.
+MBOBS_VISIBLE std::unique_ptr<TimeStepper> makeFormulation(const Model& model,
+                                                           const std::string& name);
+MBOBS_VISIBLE std::vector<std::string> formulationNames();
+
+}  // namespace mbobs

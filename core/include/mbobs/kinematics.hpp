@@ -1,0 +1,80 @@
+#pragma once
+/// Kinematic problems of a constrained model (spec §2): position by Newton–Raphson on the
+/// dependent coordinates, velocity and acceleration from the independent ones, and the
+/// matrices R (q̇ = R ż) and S (q̈ = R z̈ + S c, c = −Φ̇q q̇).
+///
+/// A Kinematics object is the mutable workspace of one model: create it once per run; no
+/// member allocates after construction. setConfiguration(q) evaluates Φq and factorizes its
+/// dependent block Φd (m×m, LU with partial pivoting); every later call until the next
+/// setConfiguration uses that factorization.
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "mbobs/model.hpp"
+
+namespace mbobs {
+
+struct PositionSolverOptions {
+  double tolerance = 1e-13;  ///< on ‖Φ‖₂ (units of the constraints, here m²)
+  int maxIterations = 1000;
+};
+
+struct PositionSolveReport {
+  double residualNorm = 0.0;  ///< ‖Φ‖₂ at the returned q
+  int iterations = 0;
+  bool converged = false;
+};
+
+class MBOBS_VISIBLE Kinematics {
+public:
+  explicit Kinematics(const Model& model, PositionSolverOptions options = {});
+  ~Kinematics();
+  Kinematics(const Kinematics&) = delete;
+  Kinematics& operator=(const Kinematics&) = delete;
+
+  const Model& model() const { return model_; }
+  const PositionSolverOptions& options() const { return options_; }
+
+  /// Newton–Raphson on the dependent entries of q (the independent ones are kept), starting
+  /// from q as given. Does not throw on non-convergence: the report says so. Leaves the
+  /// workspace at the returned q (as setConfiguration). Throws NumericalError if Φd is singular.
+  PositionSolveReport solvePosition(VectorRef q);
+
+  /// Evaluate Φq(q), factorize Φd and compute R(q). Throws NumericalError if Φd is singular.
+  void setConfiguration(ConstVectorRef q);
+
+  /// q̇ with the given independent velocities ż (f) at the current configuration.
+  void solveVelocity(ConstVectorRef zp, VectorRef qp);
+  /// q̈ with the given z̈ (f) at the current configuration and velocities qp.
+  void solveAcceleration(ConstVectorRef qp, ConstVectorRef zpp, VectorRef qpp);
+  /// out = S·c (n): the dependent rows solve Φd·x = c, the independent rows are 0.
+  void applyS(ConstVectorRef c, VectorRef out);
+  /// out = S·C column by column (C has m rows).
+  void applySToColumns(ConstMatrixRef c, MatrixRef out);
+
+  /// R (n×f) at the current configuration: its columns span the null space of Φq,
+  /// R(independent, :) = I.
+  const Eigen::MatrixXd& R() const { return R_; }
+  /// Φq (m×n) at the current configuration.
+  const Eigen::MatrixXd& constraintJacobian() const { return phiq_; }
+  const Eigen::VectorXd& configuration() const { return q_; }
+
+private:
+  void factorize();
+  const Model& model_;
+  PositionSolverOptions options_;
+  Eigen::VectorXd q_;
+  Eigen::VectorXd phi_;
+  Eigen::MatrixXd phiq_;
+  Eigen::MatrixXd phiDependent_;
+  Eigen::MatrixXd phiIndependent_;
+  Eigen::MatrixXd R_;
+  Eigen::VectorXd rhs_;
+  Eigen::VectorXd delta_;
+  Eigen::VectorXd velocityTerm_;
+  struct Factorization;
+  std::unique_ptr<Factorization> lu_;
+};
+
+}  // namespace mbobs

@@ -1,0 +1,118 @@
+#pragma once
+/// The abstract multibody model: natural (dependent) coordinates q of size n, m holonomic,
+/// scleronomic constraints Φ(q) = 0, and f = n − m independent coordinates z ⊂ q.
+///
+/// A Model is immutable once built: every evaluation is const and writes into caller-owned
+/// storage sized (n), (m), (m×n) or (n×n), so estimators can keep per-run workspaces and
+/// allocate nothing per step (the Pinocchio Model/Data split; workspaces live in Kinematics
+/// and the dynamics objects). Units are SI: metres for point coordinates, radians for angles.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
+
+#include "mbobs/error.hpp"
+#include "mbobs/model_errors.hpp"
+
+namespace mbobs {
+
+using VectorRef = Eigen::Ref<Eigen::VectorXd>;
+using MatrixRef = Eigen::Ref<Eigen::MatrixXd>;
+using ConstVectorRef = const Eigen::Ref<const Eigen::VectorXd>&;
+using ConstMatrixRef = const Eigen::Ref<const Eigen::MatrixXd>&;
+
+/// A point of a planar model: either fixed to the ground (position in metres) or given by
+/// the entries xIndex, yIndex of q (0-based).
+struct PlanarPoint {
+  bool fixed = false;
+  int xIndex = -1;
+  int yIndex = -1;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+};
+
+/// A rigid body of a planar model seen through two of its points (first → second defines its
+/// direction). angleIndex is the coordinate that holds its absolute angle, or −1.
+struct PlanarBody {
+  std::string name;
+  PlanarPoint first;
+  PlanarPoint second;
+  int angleIndex = -1;
+};
+
+class MBOBS_VISIBLE Model {
+public:
+  virtual ~Model();
+
+  virtual std::string name() const = 0;
+  virtual int coordinateCount() const = 0;  ///< n
+  virtual int constraintCount() const = 0;  ///< m
+  /// Indices in q of the independent coordinates z (0-based, size f, fixed for the model).
+  virtual const std::vector<int>& independentIndices() const = 0;
+  /// Indices in q of the other coordinates, ascending (size n − f).
+  const std::vector<int>& dependentIndices() const;
+  int dofCount() const { return static_cast<int>(independentIndices().size()); }
+  /// One short name per coordinate, in order ("x1", "theta", ...).
+  virtual std::vector<std::string> coordinateNames() const = 0;
+
+  /// Approximate initial q: its independent entries are the initial DOF values, the rest
+  /// only a starting guess for the position problem.
+  virtual Eigen::VectorXd initialPositionGuess() const = 0;
+  /// Initial independent velocities (f).
+  virtual Eigen::VectorXd initialIndependentVelocity() const = 0;
+
+  /// Whether massMatrix ignores q (true for the linkages); formulations may then cache it.
+  virtual bool hasConstantMassMatrix() const { return true; }
+  /// Mass matrix M(q) (n×n, symmetric, may be singular in coordinates without inertia).
+  virtual void massMatrix(ConstVectorRef q, MatrixRef M) const = 0;
+
+  /// Φ(q) (m).
+  virtual void constraints(ConstVectorRef q, VectorRef phi) const = 0;
+  /// Φq = ∂Φ/∂q (m×n).
+  virtual void constraintJacobian(ConstVectorRef q, MatrixRef phiq) const = 0;
+  /// Φ̇q(q, v) = Σ_k (∂Φq/∂q_k)·v_k (m×n), linear in v. With v = q̇ it is dΦq/dt; because every
+  /// constraint is a scalar function of q, (∂Φq/∂q_k)·v is also column k of Φ̇q(q, v).
+  virtual void constraintJacobianDot(ConstVectorRef q, ConstVectorRef v, MatrixRef out) const = 0;
+  /// Φ̇q·q̇ (m), the velocity term of the acceleration constraints.
+  virtual void constraintJacobianDotTimesVelocity(ConstVectorRef q, ConstVectorRef qp,
+                                                  VectorRef out) const = 0;
+  /// ∂(Φ̇q·q̇)/∂q with q̇ held fixed (m×n).
+  virtual void velocityTermJacobian(ConstVectorRef q, ConstVectorRef qp, MatrixRef out) const = 0;
+  /// ∂(Φq·q̇)/∂q (m×n), used by filters that treat the velocity constraints as measurements.
+  /// Mathematically equal to Φ̇q(q, q̇); a model may override it to reproduce a reference bug.
+  virtual void constraintVelocityJacobian(ConstVectorRef q, ConstVectorRef qp,
+                                          MatrixRef out) const {
+    constraintJacobianDot(q, qp, out);
+  }
+
+  /// Generalized forces Q(q, q̇, t) (n), gravity, springs, dampers and applied torques.
+  virtual void forces(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef Q) const = 0;
+  /// K = −∂Q/∂q and C = −∂Q/∂q̇ (n×n each).
+  virtual void forceJacobians(ConstVectorRef q, ConstVectorRef qp, double t, MatrixRef K,
+                              MatrixRef C) const = 0;
+  /// Potential energy V(q) (J) of the conservative forces in Q.
+  virtual double potentialEnergy(ConstVectorRef q) const = 0;
+  /// Kinetic energy ½ q̇ᵀ M q̇ (J). Allocates: not for hot paths.
+  double kineticEnergy(ConstVectorRef q, ConstVectorRef qp) const;
+
+  /// Named bodies a sensor can be attached to (planar models).
+  virtual std::vector<PlanarBody> planarBodies() const { return {}; }
+  /// The body called `name`; throws InputError listing the names available.
+  PlanarBody planarBody(const std::string& name) const;
+
+  /// The physical parameters, by name with SI units in the key (e.g. "gravity_m_s2").
+  virtual nlohmann::json parameters() const = 0;
+  /// A modified copy with the given errors applied (the filter's "bad model", spec §5.1).
+  /// Throws InputError for an error kind the model does not have.
+  virtual std::unique_ptr<Model> withErrors(const ModelErrors& errors) const = 0;
+
+protected:
+  /// Call once the independent indices are known (from the derived constructor).
+  void setDependentIndices();
+
+private:
+  std::vector<int> dependentIndices_;
+};
+
+}  // namespace mbobs

@@ -1,0 +1,122 @@
+#include "mbobs/dynamics.hpp"
+#include "mbobs/linear_solver.hpp"
+
+namespace mbobs {
+namespace {
+
+// Index-3 augmented Lagrangian, trapezoidal rule, mass-orthogonal projections (spec §3.5).
+// Bayo & Ledesma (1996); Cuadrado, Cardenal, Morer, Bayo, "Intelligent simulation of
+// multibody dynamics: space-state and descriptor methods in sequential and parallel
+// computing environments", Multibody Syst. Dyn. 4 (2000).
+class Ali3p final : public TimeStepper {
+public:
+  Ali3p(const Model& model, Ali3pOptions options) : model_(model), options_(options) {
+    const int n = model.coordinateCount();
+    const int m = model.constraintCount();
+    M_.resize(n, n);
+    if (model.hasConstantMassMatrix()) model.massMatrix(Eigen::VectorXd::Zero(n), M_);
+    K_.resize(n, n);
+    C_.resize(n, n);
+    T_.resize(n, n);
+    W_.resize(n, n);
+    phiq_.resize(m, n);
+    phi_.resize(m);
+    lambda_ = Eigen::VectorXd::Zero(m);
+    previousAcceleration_ = Eigen::VectorXd::Zero(n);
+    Q_.resize(n);
+    extra_ = Eigen::VectorXd::Zero(n);
+    residual_.resize(n);
+    delta_.resize(n);
+    qpHat_.resize(n);
+    qppHat_.resize(n);
+    work_.resize(n);
+    velocityTerm_.resize(m);
+    multiplierForce_.resize(m);
+    tangent_ = makeDenseLu(n);
+  }
+  std::string name() const override { return "ali3p"; }
+  const Model& model() const override { return model_; }
+  Eigen::VectorXd& extraForce() override { return extra_; }
+  void reset() override {
+    lambda_.setZero();
+    previousAcceleration_.setZero();
+  }
+  void accelerations(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef qpp) override {
+    if (!matrixR_) matrixR_ = makeMatrixR(model_);
+    matrixR_->extraForce() = extra_;
+    matrixR_->accelerations(q, qp, t, qpp);
+  }
+
+  StepReport step(State& s, double dt) override {
+    const double alpha = options_.penalty;
+    const double h2 = 0.25 * dt * dt;
+    const double tNew = s.t + dt;
+    const auto& a = previousAcceleration_;
+    // Trapezoidal rule written as q̇ = (2/Δt) q + q̂p, q̈ = (4/Δt²) q + q̂pp.
+    qpHat_ = -((2.0 / dt) * s.q + s.qp);
+    qppHat_ = -((4.0 / (dt * dt)) * s.q + (4.0 / dt) * s.qp + a);
+    s.q += dt * s.qp + (0.5 * dt * dt) * a;
+    s.qp = (2.0 / dt) * s.q + qpHat_;
+    s.qpp = (4.0 / (dt * dt)) * s.q + qppHat_;
+
+    StepReport report;
+    report.converged = false;
+    while (report.iterations < options_.maxIterations) {
+      if (!model_.hasConstantMassMatrix()) model_.massMatrix(s.q, M_);
+      model_.constraintJacobian(s.q, phiq_);
+      model_.constraints(s.q, phi_);
+      model_.forces(s.q, s.qp, tNew, Q_);
+      Q_ += extra_;
+      model_.forceJacobians(s.q, s.qp, tNew, K_, C_);
+      multiplierForce_ = alpha * phi_ + lambda_;
+      residual_.noalias() = M_ * s.qpp;
+      residual_.noalias() += phiq_.transpose() * multiplierForce_;
+      residual_ -= Q_;
+      residual_ *= h2;
+      T_ = M_ + (0.5 * dt) * C_ + h2 * K_;
+      T_.noalias() += (h2 * alpha) * (phiq_.transpose() * phiq_);
+      tangent_->factorize(T_);
+      tangent_->solve(residual_, delta_);
+      s.q -= delta_;
+      s.qp = (2.0 / dt) * s.q + qpHat_;
+      s.qpp = (4.0 / (dt * dt)) * s.q + qppHat_;
+      model_.constraints(s.q, phi_);
+      lambda_ += alpha * phi_;
+      ++report.iterations;
+      report.correctionNorm = delta_.norm();
+      if (report.correctionNorm <= options_.tolerance) {
+        report.converged = true;
+        break;
+      }
+    }
+    // Mass-orthogonal projections with the last tangent matrix and Jacobian.
+    W_ = M_ + (0.5 * dt) * C_ + h2 * K_;
+    work_.noalias() = W_ * s.qp;
+    tangent_->solve(work_, s.qp);
+    model_.constraintJacobianDotTimesVelocity(s.q, s.qp, velocityTerm_);
+    work_.noalias() = W_ * s.qpp;
+    work_.noalias() -= (h2 * alpha) * (phiq_.transpose() * velocityTerm_);
+    tangent_->solve(work_, delta_);
+    s.qpp = delta_;
+    previousAcceleration_ = s.qpp;
+    s.t = tNew;
+    return report;
+  }
+
+private:
+  const Model& model_;
+  Ali3pOptions options_;
+  Eigen::MatrixXd M_, K_, C_, T_, W_, phiq_;
+  Eigen::VectorXd phi_, lambda_, previousAcceleration_, Q_, extra_, residual_, delta_, qpHat_,
+      qppHat_, work_, velocityTerm_, multiplierForce_;
+  std::unique_ptr<LinearSolver> tangent_;
+  std::unique_ptr<AccelerationSolver> matrixR_;
+};
+
+}  // namespace
+
+std::unique_ptr<TimeStepper> makeAli3p(const Model& model, Ali3pOptions options) {
+  return std::make_unique<Ali3p>(model, options);
+}
+
+}  // namespace mbobs

@@ -1,0 +1,26 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# One Catch2 main compiled once and shared by every test binary.
+add_library(mbobs_test_main STATIC test_main.cpp)
+target_link_libraries(mbobs_test_main PUBLIC Catch2::Catch2)
+
+# tests/<area>/*.cpp form one test binary per area: test_core, test_models, ...
+# An area's binary links what its CMakeLists.txt fragment says (tests/<area>/link.cmake).
+file(GLOB test_areas LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(area_dir ${test_areas})
+  if(IS_DIRECTORY ${area_dir} AND EXISTS ${area_dir}/link.cmake)
+    get_filename_component(area ${area_dir} NAME)
+    file(GLOB area_sources CONFIGURE_DEPENDS ${area_dir}/*.cpp)
+    if(NOT area_sources)
+      continue()
+    endif()
+    add_executable(test_${area} ${area_sources})
+    target_link_libraries(test_${area} PRIVATE mbobs_test_main mbobs_core mbobs_warnings)
+    target_include_directories(test_${area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    set(MBOBS_TEST_TARGET test_${area})
+    include(${area_dir}/link.cmake)
+    catch_discover_tests(test_${area} TEST_PREFIX "${area}: "
+      PROPERTIES ENVIRONMENT "MBOBS_SOURCE_DIR=${PROJECT_SOURCE_DIR};MBOBS_BUILD_DIR=${PROJECT_BINARY_DIR}")
+  endif()
+endforeach()
