@@ -32,6 +32,7 @@ public:
     work_.resize(n);
     velocityTerm_.resize(m);
     multiplierForce_.resize(m);
+    constraintResidual_.resize(m);
     tangent_ = makeDenseLu(n);
   }
   std::string name() const override { return "ali3p"; }
@@ -89,15 +90,26 @@ public:
         break;
       }
     }
-    // Mass-orthogonal projections with the last tangent matrix and Jacobian.
+    // Mass-orthogonal projections with the last tangent matrix and Jacobian, repeated while
+    // the velocity and acceleration constraints are violated (each pass shrinks the violation
+    // by about ‖M‖/(αΔt²/4·σ²(Φq))).
     W_ = M_ + (0.5 * dt) * C_ + h2 * K_;
-    work_.noalias() = W_ * s.qp;
-    tangent_->solve(work_, s.qp);
+    for (int pass = 0; pass < options_.maxProjections; ++pass) {
+      work_.noalias() = W_ * s.qp;
+      tangent_->solve(work_, s.qp);
+      constraintResidual_.noalias() = phiq_ * s.qp;
+      if (constraintResidual_.lpNorm<Eigen::Infinity>() <= options_.projectionTolerance) break;
+    }
     model_.constraintJacobianDotTimesVelocity(s.q, s.qp, velocityTerm_);
-    work_.noalias() = W_ * s.qpp;
-    work_.noalias() -= (h2 * alpha) * (phiq_.transpose() * velocityTerm_);
-    tangent_->solve(work_, delta_);
-    s.qpp = delta_;
+    for (int pass = 0; pass < options_.maxProjections; ++pass) {
+      work_.noalias() = W_ * s.qpp;
+      work_.noalias() -= (h2 * alpha) * (phiq_.transpose() * velocityTerm_);
+      tangent_->solve(work_, delta_);
+      s.qpp = delta_;
+      constraintResidual_ = velocityTerm_;
+      constraintResidual_.noalias() += phiq_ * s.qpp;
+      if (constraintResidual_.lpNorm<Eigen::Infinity>() <= options_.projectionTolerance) break;
+    }
     previousAcceleration_ = s.qpp;
     s.t = tNew;
     return report;
@@ -108,7 +120,7 @@ private:
   Ali3pOptions options_;
   Eigen::MatrixXd M_, K_, C_, T_, W_, phiq_;
   Eigen::VectorXd phi_, lambda_, previousAcceleration_, Q_, extra_, residual_, delta_, qpHat_,
-      qppHat_, work_, velocityTerm_, multiplierForce_;
+      qppHat_, work_, velocityTerm_, multiplierForce_, constraintResidual_;
   std::unique_ptr<LinearSolver> tangent_;
   std::unique_ptr<AccelerationSolver> matrixR_;
 };

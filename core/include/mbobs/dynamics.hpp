@@ -78,6 +78,11 @@ struct Ali3pOptions {
   double penalty = 1e9;      ///< α
   double tolerance = 1e-10;  ///< on ‖Δq‖₂ of the Newton iteration
   int maxIterations = 100;
+  /// The mass-orthogonal projections are repeated (re-using the factorized tangent matrix)
+  /// until ‖Φq q̇‖∞ and ‖Φq q̈ + Φ̇q q̇‖∞ fall below this, at most maxProjections times. One
+  /// pass leaves residuals of order (αΔt²/4)⁻¹; maxProjections = 1 reproduces the reference.
+  double projectionTolerance = 1e-10;
+  int maxProjections = 4;
 };
 /// Index-3 augmented Lagrangian with the trapezoidal rule, Newton–Raphson and mass-orthogonal
 /// projections of velocities and accelerations (ALI3-P, spec §3.5). Ignores the q̈ passed to
