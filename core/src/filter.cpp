@@ -1,0 +1,5 @@
+#include "mbobs/filter.hpp"
+
+namespace mbobs {
+Filter::~Filter() = default;
+}  // namespace mbobs
