@@ -106,6 +106,11 @@ void Kinematics::applyS(ConstVectorRef c, VectorRef out) {
   out(model_.independentIndices()).setZero();
 }
 
+void Kinematics::applySTranspose(ConstVectorRef w, VectorRef out) {
+  rhs_ = w(model_.dependentIndices());
+  out.noalias() = lu_->lu.transpose().solve(rhs_);
+}
+
 void Kinematics::applySToColumns(ConstMatrixRef c, MatrixRef out) {
   for (Eigen::Index j = 0; j < c.cols(); ++j) {
     rhs_ = c.col(j);

@@ -1,4 +1,5 @@
 target_link_libraries(${MBOBS_TEST_TARGET} PRIVATE mbobs_model_fourbar)
 if(TARGET mbobs_model_fivebar)
   target_link_libraries(${MBOBS_TEST_TARGET} PRIVATE mbobs_model_fivebar)
+  target_compile_definitions(${MBOBS_TEST_TARGET} PRIVATE MBOBS_HAVE_FIVEBAR)
 endif()

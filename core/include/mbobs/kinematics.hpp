@@ -50,6 +50,8 @@ public:
   void solveAcceleration(ConstVectorRef qp, ConstVectorRef zpp, VectorRef qpp);
   /// out = S·c (n): the dependent rows solve Φd·x = c, the independent rows are 0.
   void applyS(ConstVectorRef c, VectorRef out);
+  /// out = Sᵀ·w (m): solves Φdᵀ·out = w(dependent).
+  void applySTranspose(ConstVectorRef w, VectorRef out);
   /// out = S·C column by column (C has m rows).
   void applySToColumns(ConstMatrixRef c, MatrixRef out);
 

@@ -1,0 +1,40 @@
+#pragma once
+/// Derivatives of the matrix-R independent accelerations z̈ = M̄⁻¹ Q̄ (M̄ = RᵀMR,
+/// Q̄ = Rᵀ(Q − M S c)) with respect to z and ż along the manifold (spec §2.5), used by the
+/// errorEKF variants with a full transition Jacobian. Assumes a constant mass matrix (the
+/// linkages); a q-dependent M needs the ∂M/∂q terms, not included here.
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "mbobs/kinematics.hpp"
+#include "mbobs/linear_solver.hpp"
+#include "mbobs/model.hpp"
+
+namespace mbobs {
+
+class MBOBS_VISIBLE DynamicDerivatives {
+public:
+  explicit DynamicDerivatives(const Model& model);
+  ~DynamicDerivatives();
+
+  /// Evaluate at (q, q̇, t) with `extraForce` (n) added to Q (the estimated force of §6.9).
+  /// Throws InputError if the model's mass matrix is not constant.
+  void compute(ConstVectorRef q, ConstVectorRef qp, double t, ConstVectorRef extraForce);
+
+  const Eigen::VectorXd& accelerations() const { return zpp_; }          ///< z̈ (f)
+  const Eigen::MatrixXd& byPosition() const { return dzppDz_; }          ///< ∂z̈/∂z (f×f)
+  const Eigen::MatrixXd& byVelocity() const { return dzppDzp_; }         ///< ∂z̈/∂ż (f×f)
+  const Eigen::MatrixXd& reducedMass() const { return reducedMass_; }    ///< M̄ = RᵀMR (f×f)
+
+private:
+  const Model& model_;
+  Kinematics kinematics_;
+  std::unique_ptr<LinearSolver> reducedSolver_;
+  Eigen::MatrixXd M_, K_, C_, phiqDot_, work_mn_, work_nn_, dScDq_, cq_, SPhiqDot_;
+  Eigen::MatrixXd MR_, reducedMass_, dQbarDqp_, dQbarDq_, dQbarDz_, dzppDz_, dzppDzp_, Rz_,
+      dMbar_, work_nf_, work_fn_, work_mf_;
+  Eigen::VectorXd Q_, c_, Sc_, w_, u_, zpp_, reducedForce_, work_n_, work_f_, work_f2_;
+};
+
+}  // namespace mbobs

@@ -1,0 +1,50 @@
+#pragma once
+/// Derivatives of the dependent velocities and accelerations with respect to the independent
+/// coordinates along the constraint manifold (spec §2.4), with z̈ held fixed, and the sensor
+/// Jacobians they give in independent coordinates (spec §2.6):
+///   ∂q̇/∂z = −S Φ̇q R,   ∂q̈/∂ż = S c_q̇ R,   ∂q̈/∂z_i = R_{z,i} z̈ + ∂(Sc)/∂q R_i + S c_q̇ ∂q̇/∂z_i
+/// with c = −Φ̇q q̇, c_q̇ = −2 Φ̇q, R_{z,i} = −S Φ̇q(q, R_i) R and ∂(Sc)/∂q = S(c_q − Φ̇q(q, Sc)).
+/// A workspace: sized once per model, no allocation in compute().
+#include <Eigen/Core>
+
+#include "mbobs/kinematics.hpp"
+#include "mbobs/model.hpp"
+
+namespace mbobs {
+
+class MBOBS_VISIBLE KinematicDerivatives {
+public:
+  explicit KinematicDerivatives(const Model& model);
+  ~KinematicDerivatives();
+
+  /// Evaluate everything at (q, q̇, q̈); q̈'s independent entries are the z̈ held fixed.
+  void compute(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp);
+
+  const Eigen::MatrixXd& R() const { return kinematics_.R(); }  ///< n×f
+  const Eigen::MatrixXd& velocityByPosition() const { return dqpDz_; }        ///< ∂q̇/∂z, n×f
+  const Eigen::MatrixXd& accelerationByPosition() const { return dqppDz_; }   ///< ∂q̈/∂z, n×f
+  const Eigen::MatrixXd& accelerationByVelocity() const { return dqppDzp_; }  ///< ∂q̈/∂ż, n×f
+  /// ∂R(:, i)/∂q (n×n) at the last compute(): column k is −S Φq,k R_i.
+  void rColumnJacobian(int i, MatrixRef out);
+
+  /// Sensor Jacobians in independent coordinates from the full ones (rows × n each):
+  /// dh/dz = hq R + hq̇ ∂q̇/∂z + hq̈ ∂q̈/∂z, dh/dż = hq̇ R + hq̈ ∂q̈/∂ż, dh/dz̈ = hq̈ R.
+  void independentJacobians(ConstMatrixRef hq, ConstMatrixRef hqp, ConstMatrixRef hqpp,
+                            MatrixRef hz, MatrixRef hzp, MatrixRef hzpp) const;
+
+  Kinematics& kinematics() { return kinematics_; }
+
+private:
+  const Model& model_;
+  Kinematics kinematics_;
+  Eigen::MatrixXd phiqDot_;      // Φ̇q(q, q̇), m×n
+  Eigen::MatrixXd work_mn_;      // m×n scratch
+  Eigen::MatrixXd work_mf_;      // m×f scratch
+  Eigen::MatrixXd work_nf_;      // n×f scratch
+  Eigen::MatrixXd dScDq_;        // ∂(Sc)/∂q, n×n
+  Eigen::MatrixXd cq_;           // ∂c/∂q, m×n
+  Eigen::MatrixXd dqpDz_, dqppDz_, dqppDzp_;
+  Eigen::VectorXd c_, Sc_, zpp_, work_n_, work_m_;
+};
+
+}  // namespace mbobs

@@ -1,0 +1,81 @@
+#include "mbobs/kinematic_derivatives.hpp"
+
+namespace mbobs {
+
+KinematicDerivatives::KinematicDerivatives(const Model& model)
+    : model_(model), kinematics_(model) {
+  const int n = model.coordinateCount();
+  const int m = model.constraintCount();
+  const int f = model.dofCount();
+  phiqDot_.resize(m, n);
+  work_mn_.resize(m, n);
+  work_mf_.resize(m, f);
+  work_nf_.resize(n, f);
+  dScDq_.resize(n, n);
+  cq_.resize(m, n);
+  dqpDz_.resize(n, f);
+  dqppDz_.resize(n, f);
+  dqppDzp_.resize(n, f);
+  c_.resize(m);
+  Sc_.resize(n);
+  zpp_.resize(f);
+  work_n_.resize(n);
+  work_m_.resize(m);
+}
+
+KinematicDerivatives::~KinematicDerivatives() = default;
+
+void KinematicDerivatives::compute(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp) {
+  kinematics_.setConfiguration(q);
+  const auto& R = kinematics_.R();
+  model_.constraintJacobianDot(q, qp, phiqDot_);
+  // ∂q̇/∂z = −S Φ̇q R
+  work_mf_.noalias() = phiqDot_ * R;
+  kinematics_.applySToColumns(work_mf_, dqpDz_);
+  dqpDz_ = -dqpDz_;
+  // ∂q̈/∂ż = S c_q̇ R with c_q̇ = −2 Φ̇q
+  dqppDzp_ = 2.0 * dqpDz_;
+  // c = −Φ̇q q̇, c_q = −∂(Φ̇q q̇)/∂q, ∂(Sc)/∂q = S (c_q − Φ̇q(q, Sc))
+  model_.constraintJacobianDotTimesVelocity(q, qp, c_);
+  c_ = -c_;
+  kinematics_.applyS(c_, Sc_);
+  model_.velocityTermJacobian(q, qp, cq_);
+  cq_ = -cq_;
+  model_.constraintJacobianDot(q, Sc_, work_mn_);
+  work_mn_ = cq_ - work_mn_;
+  kinematics_.applySToColumns(work_mn_, dScDq_);
+  zpp_ = qpp(model_.independentIndices());
+  for (int i = 0; i < model_.dofCount(); ++i) {
+    // R_{z,i} z̈ = −S Φ̇q(q, R_i) R z̈
+    model_.constraintJacobianDot(q, R.col(i), work_mn_);
+    work_n_.noalias() = R * zpp_;
+    work_m_.noalias() = work_mn_ * work_n_;
+    kinematics_.applyS(work_m_, work_n_);
+    dqppDz_.col(i) = -work_n_;
+    dqppDz_.col(i).noalias() += dScDq_ * R.col(i);
+    // S c_q̇ ∂q̇/∂z_i = −2 S Φ̇q ∂q̇/∂z_i
+    work_m_.noalias() = phiqDot_ * dqpDz_.col(i);
+    kinematics_.applyS(work_m_, work_n_);
+    dqppDz_.col(i) -= 2.0 * work_n_;
+  }
+}
+
+void KinematicDerivatives::rColumnJacobian(int i, MatrixRef out) {
+  model_.constraintJacobianDot(kinematics_.configuration(), kinematics_.R().col(i), work_mn_);
+  kinematics_.applySToColumns(work_mn_, out);
+  out = -out;
+}
+
+void KinematicDerivatives::independentJacobians(ConstMatrixRef hq, ConstMatrixRef hqp,
+                                                ConstMatrixRef hqpp, MatrixRef hz, MatrixRef hzp,
+                                                MatrixRef hzpp) const {
+  const auto& R = kinematics_.R();
+  hz.noalias() = hq * R;
+  hz.noalias() += hqp * dqpDz_;
+  hz.noalias() += hqpp * dqppDz_;
+  hzp.noalias() = hqp * R;
+  hzp.noalias() += hqpp * dqppDzp_;
+  hzpp.noalias() = hqpp * R;
+}
+
+}  // namespace mbobs
