@@ -1,0 +1,41 @@
+#pragma once
+/// The discrete Kalman measurement update on the channels that have a reading (spec §6.0):
+///   K = P Hᵀ (H P Hᵀ + Rn)⁻¹,  δx = K ν,  P ← (I − K H) P  (short form, then symmetrized).
+/// H P Hᵀ + Rn is factorized in place by Cholesky, never inverted. A channel whose innovation
+/// is NaN or Inf is skipped and counted; if the innovation covariance is not positive
+/// definite the update is skipped and counted. Allocates nothing after construction.
+#include <Eigen/Core>
+
+#include "mbobs/filter.hpp"
+
+namespace mbobs::filters {
+
+class KalmanUpdate {
+public:
+  KalmanUpdate(int stateSize, int channels);
+
+  /// H (channels × stateSize), innovation ν = y − h (channels) and measurement variances
+  /// (channels) for every channel; only those with available[c] and a finite ν are used.
+  /// Writes the correction into dx (stateSize; zero if nothing was applied) and updates P in
+  /// place. Returns the number of channels applied.
+  int apply(Eigen::MatrixXd& P, const Eigen::MatrixXd& H, const Eigen::VectorXd& innovation,
+            const Eigen::VectorXd& variance,
+            const Eigen::Array<bool, Eigen::Dynamic, 1>& available, Eigen::VectorXd& dx,
+            FilterHealth& health);
+
+  /// ν of the channels applied by the last apply(), in channel order.
+  Eigen::Ref<const Eigen::VectorXd> appliedInnovation() const { return nu_.head(applied_); }
+
+private:
+  Eigen::MatrixXd H_, S_, HP_, Kt_;
+  Eigen::VectorXd nu_, rn_;
+  int applied_ = 0;
+};
+
+/// P ← ½(P + Pᵀ), in place.
+void symmetrize(Eigen::MatrixXd& P);
+
+/// Whether P passes a Cholesky test (uses `scratch`, same size as P, to keep P intact).
+bool isPositiveDefinite(const Eigen::MatrixXd& P, Eigen::MatrixXd& scratch);
+
+}  // namespace mbobs::filters

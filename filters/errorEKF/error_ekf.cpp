@@ -1,0 +1,106 @@
+#include "error_ekf.hpp"
+
+#include "mbobs/json_reader.hpp"
+
+namespace mbobs::filters {
+
+void ErrorEkf::initialize(const FilterSetup& setup) {
+  model_ = setup.model;
+  sensors_ = setup.sensors;
+  dt_ = setup.dt;
+  JsonReader reader(setup.parameters, "filter 'errorEKF' parameters");
+  const auto noise = NoiseParameters::read(reader, NoiseParameters::defaultsFor("errorEKF", model_->name()));
+  const std::string formulation = reader.string("formulation", "ali3p");
+  const std::string correction = reader.string("correction", "first_order");
+  reader.finish();
+  if (formulation != "ali3p" && formulation != "matrixr")
+    throw InputError(reader.locationOf("formulation") + ": expected \"ali3p\" or \"matrixr\", got \"" +
+                     formulation + "\"");
+  if (correction != "first_order" && correction != "position_problem")
+    throw InputError(reader.locationOf("correction") +
+                     ": expected \"first_order\" or \"position_problem\", got \"" + correction + "\"");
+  positionProblemCorrection_ = correction == "position_problem";
+  resolved_ = nlohmann::json::object();
+  noise.writeTo(resolved_);
+  resolved_["formulation"] = formulation;
+  resolved_["correction"] = correction;
+
+  const int n = model_->coordinateCount();
+  const int f = model_->dofCount();
+  const int p = sensors_->dimension();
+  state_ = setup.initial;
+  stepper_ = makeFormulation(*model_, formulation);
+  stepper_->reset();
+  derivatives_ = std::make_unique<KinematicDerivatives>(*model_);
+  kinematics_ = std::make_unique<Kinematics>(*model_);
+  update_ = std::make_unique<KalmanUpdate>(2 * f, p);
+  P_ = Eigen::MatrixXd::Zero(2 * f, 2 * f);
+  P_.diagonal().head(f).setConstant(noise.initVarZ);
+  P_.diagonal().tail(f).setConstant(noise.initVarZp);
+  F_ = Eigen::MatrixXd::Identity(2 * f, 2 * f);
+  F_.topRightCorner(f, f).diagonal().setConstant(dt_);
+  Qd_ = vanLoanPlantNoise(f, noise.transitionNoiseZp, noise.transitionNoiseZpp, dt_);
+  H_.resize(p, 2 * f);
+  hzpp_.resize(p, f);
+  hq_.resize(p, n);
+  hqp_.resize(p, n);
+  hqpp_.resize(p, n);
+  scratch_.resize(2 * f, 2 * f);
+  variance_ = setup.measurementStd.array().square();
+  predicted_.resize(p);
+  innovation_.resize(p);
+  dx_.resize(2 * f);
+  zp_.resize(f);
+  dq_.resize(n);
+  health_ = {};
+}
+
+CovarianceLayout ErrorEkf::layout() const {
+  CovarianceLayout l;
+  const int f = model_->dofCount();
+  for (int i = 0; i < f; ++i) {
+    l.position.push_back(i);
+    l.velocity.push_back(f + i);
+    l.acceleration.push_back(-1);
+  }
+  return l;
+}
+
+void ErrorEkf::step(const Measurement& measurement) {
+  const int f = model_->dofCount();
+  const auto& ind = model_->independentIndices();
+  // 1. Multibody prediction of the filter's model.
+  const auto report = stepper_->step(state_, dt_);
+  if (!report.converged) ++health_.nonConvergedIterations;
+  // 2. Error-state prediction: δx⁻ = 0, P⁻ = F P Fᵀ + Qd.
+  scratch_.noalias() = F_ * P_;
+  P_.noalias() = scratch_ * F_.transpose();
+  P_ += Qd_;
+  // 3. Update with the readings at this instant, linearised at the predicted state.
+  dx_.setZero();
+  if (measurement.any()) {
+    derivatives_->compute(state_.q, state_.qp, state_.qpp);
+    sensors_->measure(state_.q, state_.qp, state_.qpp, predicted_);
+    sensors_->jacobians(state_.q, state_.qp, state_.qpp, hq_, hqp_, hqpp_);
+    derivatives_->independentJacobians(hq_, hqp_, hqpp_, H_.leftCols(f), H_.rightCols(f), hzpp_);
+    innovation_ = measurement.values - predicted_;
+    update_->apply(P_, H_, innovation_, variance_, measurement.available, dx_, health_);
+  }
+  if (!isPositiveDefinite(P_, scratch_)) ++health_.notPositiveDefinite;
+  // 4. Correction on the manifold, then the error is reset (implicitly: δx⁻ = 0 next step).
+  zp_ = state_.qp(ind) + dx_.tail(f);
+  if (positionProblemCorrection_) {
+    state_.q(ind) += dx_.head(f);
+    const auto position = kinematics_->solvePosition(state_.q);
+    if (!position.converged) ++health_.nonConvergedIterations;
+  } else {
+    if (measurement.any()) {
+      dq_.noalias() = derivatives_->R() * dx_.head(f);
+      state_.q += dq_;
+    }
+    kinematics_->setConfiguration(state_.q);
+  }
+  kinematics_->solveVelocity(zp_, state_.qp);
+}
+
+}  // namespace mbobs::filters

@@ -1,0 +1,15 @@
+#include "error_ekf.hpp"
+#include "mbobs/export_plugin.hpp"
+
+namespace {
+std::unique_ptr<mbobs::Filter> create() { return std::make_unique<mbobs::filters::ErrorEkf>(); }
+const mbobs::PluginDescriptor* describe() {
+  static const mbobs::PluginDescriptor descriptor{
+      mbobs::kPluginAbiVersion, mbobs::PluginKind::filter, "errorEKF", "1.0.0",
+      "Indirect error-state EKF on the manifold, ALI3-P prediction (reference §6.7)", nullptr,
+      nullptr, &create};
+  return &descriptor;
+}
+}  // namespace
+
+MBOBS_EXPORT_PLUGIN(describe)

@@ -1,0 +1,141 @@
+#include "error_ekf_fe.hpp"
+
+#include "mbobs/json_reader.hpp"
+
+namespace mbobs::filters {
+
+void ErrorEkfFe::initialize(const FilterSetup& setup) {
+  model_ = setup.model;
+  sensors_ = setup.sensors;
+  dt_ = setup.dt;
+  JsonReader reader(setup.parameters, "filter 'errorEKF_FE' parameters");
+  const auto noise =
+      NoiseParameters::read(reader, NoiseParameters::defaultsFor("errorEKF_FE", model_->name()));
+  const std::string formulation = reader.string("formulation", "ali3p");
+  const std::string correction = reader.string("correction", "first_order");
+  reader.finish();
+  if (formulation != "ali3p" && formulation != "matrixr")
+    throw InputError(reader.locationOf("formulation") + ": expected \"ali3p\" or \"matrixr\", got \"" +
+                     formulation + "\"");
+  if (correction != "first_order" && correction != "position_problem")
+    throw InputError(reader.locationOf("correction") +
+                     ": expected \"first_order\" or \"position_problem\", got \"" + correction + "\"");
+  if (!model_->hasConstantMassMatrix())
+    throw InputError("filter 'errorEKF_FE' needs a model with a constant mass matrix; '" +
+                     model_->name() + "' has a configuration-dependent one");
+  positionProblemCorrection_ = correction == "position_problem";
+  resolved_ = nlohmann::json::object();
+  noise.writeTo(resolved_);
+  resolved_["formulation"] = formulation;
+  resolved_["correction"] = correction;
+
+  const int n = model_->coordinateCount();
+  const int f = model_->dofCount();
+  const int p = sensors_->dimension();
+  state_ = setup.initial;
+  stepper_ = makeFormulation(*model_, formulation);
+  stepper_->reset();
+  stepper_->extraForce().setZero();
+  derivatives_ = std::make_unique<KinematicDerivatives>(*model_);
+  dynamics_ = std::make_unique<DynamicDerivatives>(*model_);
+  kinematics_ = std::make_unique<Kinematics>(*model_);
+  update_ = std::make_unique<KalmanUpdate>(3 * f, p);
+  P_ = Eigen::MatrixXd::Zero(3 * f, 3 * f);
+  P_.diagonal().segment(0, f).setConstant(noise.initVarZ);
+  P_.diagonal().segment(f, f).setConstant(noise.initVarZp);
+  P_.diagonal().segment(2 * f, f).setConstant(noise.initVarZpp);
+  F0_ = Eigen::MatrixXd::Identity(3 * f, 3 * f);
+  F0_.block(0, f, f, f).diagonal().setConstant(dt_);
+  F0_.block(f, 2 * f, f, f).diagonal().setConstant(dt_);
+  F0_.block(0, 2 * f, f, f).diagonal().setConstant(0.5 * dt_ * dt_);
+  F_ = F0_;
+  Qd_ = Eigen::MatrixXd::Zero(3 * f, 3 * f);
+  Qd_.diagonal().segment(2 * f, f).setConstant(noise.transitionNoiseZpp);
+  H_.resize(p, 3 * f);
+  hq_.resize(p, n);
+  hqp_.resize(p, n);
+  hqpp_.resize(p, n);
+  scratch_.resize(3 * f, 3 * f);
+  M_.resize(n, n);
+  model_->massMatrix(state_.q, M_);
+  MR_.resize(n, f);
+  reducedMass_.resize(f, f);
+  variance_ = setup.measurementStd.array().square();
+  predicted_.resize(p);
+  innovation_.resize(p);
+  dx_.resize(3 * f);
+  zp_.resize(f);
+  zpp_.resize(f);
+  dq_.resize(n);
+  force_.resize(f);
+  health_ = {};
+}
+
+CovarianceLayout ErrorEkfFe::layout() const {
+  CovarianceLayout l;
+  const int f = model_->dofCount();
+  for (int i = 0; i < f; ++i) {
+    l.position.push_back(i);
+    l.velocity.push_back(f + i);
+    l.acceleration.push_back(2 * f + i);
+  }
+  return l;
+}
+
+Eigen::VectorXd ErrorEkfFe::forceEstimate() const {
+  return stepper_->extraForce()(model_->independentIndices());
+}
+
+void ErrorEkfFe::step(const Measurement& measurement) {
+  const int f = model_->dofCount();
+  const auto& ind = model_->independentIndices();
+  // Transition matrix from the exact dynamic derivatives at the previous estimate.
+  dynamics_->compute(state_.q, state_.qp, state_.t, stepper_->extraForce());
+  const auto& Az = dynamics_->byPosition();
+  const auto& Azp = dynamics_->byVelocity();
+  F_ = F0_;
+  F_.block(0, 0, f, f) += (0.5 * dt_ * dt_) * Az;
+  F_.block(0, f, f, f) += (0.5 * dt_ * dt_) * Azp;
+  F_.block(f, 0, f, f) += dt_ * Az;
+  F_.block(f, f, f, f) += dt_ * Azp;
+  // Multibody prediction with the accumulated force correction.
+  const auto report = stepper_->step(state_, dt_);
+  if (!report.converged) ++health_.nonConvergedIterations;
+  scratch_.noalias() = F_ * P_;
+  P_.noalias() = scratch_ * F_.transpose();
+  P_ += Qd_;
+  dx_.setZero();
+  if (measurement.any()) {
+    derivatives_->compute(state_.q, state_.qp, state_.qpp);
+    sensors_->measure(state_.q, state_.qp, state_.qpp, predicted_);
+    sensors_->jacobians(state_.q, state_.qp, state_.qpp, hq_, hqp_, hqpp_);
+    derivatives_->independentJacobians(hq_, hqp_, hqpp_, H_.leftCols(f), H_.middleCols(f, f),
+                                       H_.rightCols(f));
+    innovation_ = measurement.values - predicted_;
+    update_->apply(P_, H_, innovation_, variance_, measurement.available, dx_, health_);
+  }
+  if (!isPositiveDefinite(P_, scratch_)) ++health_.notPositiveDefinite;
+  // Corrections: position and velocity on the manifold, acceleration through the force.
+  zp_ = state_.qp(ind) + dx_.segment(f, f);
+  zpp_ = state_.qpp(ind) + dx_.segment(2 * f, f);
+  if (positionProblemCorrection_) {
+    state_.q(ind) += dx_.head(f);
+    const auto position = kinematics_->solvePosition(state_.q);
+    if (!position.converged) ++health_.nonConvergedIterations;
+  } else {
+    if (measurement.any()) {
+      dq_.noalias() = derivatives_->R() * dx_.head(f);
+      state_.q += dq_;
+    }
+    kinematics_->setConfiguration(state_.q);
+  }
+  kinematics_->solveVelocity(zp_, state_.qp);
+  const auto& R = kinematics_->R();
+  MR_.noalias() = M_ * R;
+  reducedMass_.noalias() = R.transpose() * MR_;
+  force_.noalias() = reducedMass_ * dx_.segment(2 * f, f);
+  stepper_->extraForce()(ind) += force_;
+  kinematics_->solveAcceleration(state_.qp, zpp_, state_.qpp);
+}
+
+}  // namespace mbobs::filters

@@ -1,0 +1,52 @@
+#pragma once
+/// errorEKF_FE: errorEKF with force estimation (spec §6.9). The error state [δz; δż; δz̈] (3f)
+/// models the acceleration error as a random walk; each correction δz̈ is turned into a
+/// generalized force M̄·δz̈ (M̄ = RᵀMR) accumulated at the DOFs of the filter's model (the
+/// stepper's extra force Qm), so it keeps acting in every later step. The transition matrix
+/// uses the exact matrix-R derivatives ∂z̈/∂z, ∂z̈/∂ż (spec §2.5) at the previous estimate:
+///   F = [I + Δt²/2·A_z, Δt·I + Δt²/2·A_ż, Δt²/2·I; Δt·A_z, I + Δt·A_ż, Δt·I; 0, 0, I],
+/// plant noise diag(0, 0, transition_noise_zpp) per step. Parameters as errorEKF (init_var_z,
+/// init_var_zp, init_var_zpp, transition_noise_zpp, "formulation", "correction").
+#include <memory>
+
+#include "kalman_update.hpp"
+#include "mbobs/dynamic_derivatives.hpp"
+#include "mbobs/dynamics.hpp"
+#include "mbobs/filter.hpp"
+#include "mbobs/kinematic_derivatives.hpp"
+#include "noise_parameters.hpp"
+
+namespace mbobs::filters {
+
+class ErrorEkfFe final : public Filter {
+public:
+  std::string name() const override { return "errorEKF_FE"; }
+  void initialize(const FilterSetup& setup) override;
+  void step(const Measurement& measurement) override;
+  const State& estimate() const override { return state_; }
+  const Eigen::MatrixXd& covariance() const override { return P_; }
+  CovarianceLayout layout() const override;
+  nlohmann::json resolvedParameters() const override { return resolved_; }
+  FilterHealth health() const override { return health_; }
+  Eigen::VectorXd lastInnovation() const override { return update_->appliedInnovation(); }
+  /// The accumulated generalized force at the DOFs (f), in the DOFs' force units.
+  Eigen::VectorXd forceEstimate() const;
+
+private:
+  const Model* model_ = nullptr;
+  const SensorSet* sensors_ = nullptr;
+  double dt_ = 0.0;
+  bool positionProblemCorrection_ = false;
+  nlohmann::json resolved_;
+  State state_;
+  std::unique_ptr<TimeStepper> stepper_;
+  std::unique_ptr<KinematicDerivatives> derivatives_;
+  std::unique_ptr<DynamicDerivatives> dynamics_;
+  std::unique_ptr<Kinematics> kinematics_;
+  std::unique_ptr<KalmanUpdate> update_;
+  Eigen::MatrixXd P_, F_, F0_, Qd_, H_, hq_, hqp_, hqpp_, scratch_, M_, MR_, reducedMass_;
+  Eigen::VectorXd variance_, predicted_, innovation_, dx_, zp_, zpp_, dq_, force_;
+  FilterHealth health_;
+};
+
+}  // namespace mbobs::filters

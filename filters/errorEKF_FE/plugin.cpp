@@ -1,0 +1,15 @@
+#include "error_ekf_fe.hpp"
+#include "mbobs/export_plugin.hpp"
+
+namespace {
+std::unique_ptr<mbobs::Filter> create() { return std::make_unique<mbobs::filters::ErrorEkfFe>(); }
+const mbobs::PluginDescriptor* describe() {
+  static const mbobs::PluginDescriptor descriptor{
+      mbobs::kPluginAbiVersion, mbobs::PluginKind::filter, "errorEKF_FE", "1.0.0",
+      "errorEKF with force estimation: acceleration error accumulated as a generalized force (reference §6.9)", nullptr,
+      nullptr, &create};
+  return &descriptor;
+}
+}  // namespace
+
+MBOBS_EXPORT_PLUGIN(describe)
