@@ -32,7 +32,9 @@ public:
   /// The process-wide registry (created on first use, destroyed never).
   static PluginRegistry& instance();
 
-  /// Prepend a folder to the search path; must be called before the first lookup to matter.
+  /// Prepend a folder to the search path (ahead of every folder, also those added before).
+  /// Call it before the first lookup: a folder added later is searched at the next lookup,
+  /// but plugins loaded already keep their place (the first of a name wins).
   void addSearchPath(const std::string& folder);
   std::vector<std::string> searchPaths() const;
   /// Load every library in the search path that is not loaded yet. A library that is not a
