@@ -1,0 +1,31 @@
+#pragma once
+/// The subcommands of the mbobs program. Each add*Command registers its options on the
+/// parent CLI::App and returns what to run once the command line has been parsed.
+///
+/// A command reports failure by throwing: mbobs::InputError for anything the user got wrong
+/// (exit code 2), any other exception for a run that failed (exit code 1); see main.cpp.
+#include <functional>
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace mbobs::cli {
+
+/// Exit codes of the program (documented in `mbobs --help` and README.md).
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitRunFailed = 1;
+inline constexpr int kExitBadInput = 2;
+
+struct Command {
+  CLI::App* app = nullptr;     ///< the subcommand, to tell whether it was given
+  std::function<int()> run;    ///< returns the exit code
+};
+
+/// `mbobs simulate MODEL ...`: forward simulation of a model plugin, written as CSV.
+Command addSimulateCommand(CLI::App& parent);
+/// `mbobs plugins`: every plugin found, and the libraries that were skipped.
+Command addPluginsCommand(CLI::App& parent);
+
+}  // namespace mbobs::cli

@@ -1,0 +1,128 @@
+// The mbobs command-line program: parses the command line (CLI11), points the plugin
+// registry at the folders given, runs one subcommand and turns every error into a one-line
+// message on stderr and an exit code (0 ok, 1 run failed, 2 bad input or usage).
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+#include "mbobs/error.hpp"
+#include "mbobs/registry.hpp"
+
+#ifndef MBOBS_VERSION
+#define MBOBS_VERSION "unknown"
+#endif
+
+namespace {
+
+using namespace mbobs::cli;
+
+/// One line, whatever the message holds.
+std::string oneLine(std::string message) {
+  std::replace(message.begin(), message.end(), '\n', ' ');
+  std::replace(message.begin(), message.end(), '\r', ' ');
+  return message;
+}
+
+void reportError(const std::string& message) {
+  std::fprintf(stderr, "mbobs: error: %s\n", oneLine(message).c_str());
+}
+
+/// The command line as the user would write it for help: "mbobs" or "mbobs simulate".
+std::string helpCommand(const CLI::App& app) {
+  const auto selected = app.get_subcommands();
+  return selected.empty() ? "mbobs --help" : "mbobs " + selected.front()->get_name() + " --help";
+}
+
+int run(int argc, char** argv) {
+  CLI::App app(
+      "mbobs " MBOBS_VERSION
+      ": state observers (Kalman filters) on multibody models. Models, sensors and filters "
+      "are plugins found at run time.",
+      "mbobs");
+  app.set_version_flag("--version", "mbobs " MBOBS_VERSION);
+  app.require_subcommand(0, 1);  // none is reported below, with the commands available
+  app.fallthrough();  // global options may also follow the subcommand
+
+  std::vector<std::string> pluginFolders;
+  app.add_option("--plugins", pluginFolders,
+                 "Folder to search for plugin libraries (*.so), ahead of $MBOBS_PLUGIN_PATH "
+                 "and the installed and build-tree plugin folders; repeatable, the first "
+                 "given is searched first")
+      ->type_name("DIR")
+      ->check(CLI::Validator(CLI::ExistingDirectory).description(""));
+  app.footer(
+      "Environment:\n"
+      "  MBOBS_PLUGIN_PATH  colon-separated plugin folders, searched after --plugins\n"
+      "Exit codes:\n"
+      "  0 success, 1 the run failed (numerical failure, a plugin error),\n"
+      "  2 bad input or usage (unknown option, model or formulation, invalid value,\n"
+      "    unreadable or unwritable file)\n"
+      "Run `mbobs <command> --help` for the options of a command.");
+  app.failure_message([](const CLI::App* parser, const CLI::Error& e) {
+    return "mbobs: error: " + oneLine(e.what()) + " (see `" + helpCommand(*parser) + "`)\n";
+  });
+
+  const std::vector<Command> commands{addSimulateCommand(app), addPluginsCommand(app)};
+  // Set after the subcommands exist so they do not inherit it: an unknown option of a
+  // subcommand falls through to here and is reported below, as is an unknown command.
+  app.allow_extras();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help, the version or the error
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  const auto extras = app.remaining();
+  if (!extras.empty()) {
+    std::string list;
+    for (const auto& extra : extras) list += (list.empty() ? "'" : ", '") + extra + "'";
+    const bool unknownCommand = app.get_subcommands().empty() && extras.front().rfind('-', 0) != 0;
+    if (unknownCommand) {
+      std::string names;
+      for (const auto& command : commands)
+        names += (names.empty() ? "" : ", ") + command.app->get_name();
+      reportError("unknown command '" + extras.front() + "'; commands: " + names +
+                  " (see `mbobs --help`)");
+    } else {
+      reportError("unexpected argument" + std::string(extras.size() > 1 ? "s " : " ") + list +
+                  " (see `" + helpCommand(app) + "`)");
+    }
+    return kExitBadInput;
+  }
+
+  // Prepend in reverse, so the first --plugins ends up searched first.
+  auto& registry = mbobs::PluginRegistry::instance();
+  for (auto it = pluginFolders.rbegin(); it != pluginFolders.rend(); ++it)
+    registry.addSearchPath(*it);
+
+  for (const auto& command : commands)
+    if (command.app->parsed()) return command.run();
+  reportError("no command given (see `mbobs --help`)");
+  return kExitBadInput;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const mbobs::InputError& e) {
+    reportError(e.what());
+    return kExitBadInput;
+  } catch (const mbobs::Error& e) {
+    reportError(e.what());
+    return kExitRunFailed;
+  } catch (const std::exception& e) {
+    reportError(std::string("unexpected failure: ") + e.what());
+    return kExitRunFailed;
+  } catch (...) {
+    reportError("unexpected failure (an exception that is not a std::exception)");
+    return kExitRunFailed;
+  }
+}

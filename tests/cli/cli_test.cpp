@@ -1,0 +1,279 @@
+// The mbobs program as a user runs it: each case runs build/bin/mbobs (MBOBS_BUILD_DIR) in
+// a fresh temporary folder and checks its exit code, its output and the files it leaves.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+std::string program() {
+  if (const char* build = std::getenv("MBOBS_BUILD_DIR")) {
+    const fs::path candidate = fs::path(build) / "bin" / "mbobs";
+    if (fs::exists(candidate)) return candidate.string();
+  }
+  return MBOBS_TEST_PROGRAM;
+}
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+fs::path makeTemporaryFolder() {
+  std::string pattern = (fs::temp_directory_path() / "mbobs-cli-test-XXXXXX").string();
+  std::vector<char> buffer(pattern.begin(), pattern.end());
+  buffer.push_back('\0');
+  REQUIRE(::mkdtemp(buffer.data()) != nullptr);
+  return buffer.data();
+}
+
+struct Result {
+  int exitCode = -1;
+  std::string out, err;
+};
+
+/// A temporary working folder for the program, and another for its captured output (so
+/// that the working folder holds only what the program wrote).
+struct Sandbox {
+  fs::path work = makeTemporaryFolder();
+  fs::path capture = makeTemporaryFolder();
+  ~Sandbox() {
+    std::error_code ec;
+    fs::remove_all(work, ec);
+    fs::remove_all(capture, ec);
+  }
+
+  /// Runs `mbobs <arguments>` (a shell word list) in `work`.
+  Result run(const std::string& arguments) const {
+    const std::string command = "cd '" + work.string() + "' && '" + program() + "' " +
+                                arguments + " >'" + (capture / "out").string() + "' 2>'" +
+                                (capture / "err").string() + "'";
+    const int status = std::system(command.c_str());
+    INFO("mbobs " << arguments);
+    REQUIRE(status != -1);
+    REQUIRE_FALSE(WIFSIGNALED(status));  // never dies by a signal
+    REQUIRE(WIFEXITED(status));
+    Result r;
+    r.exitCode = WEXITSTATUS(status);
+    r.out = readFile(capture / "out");
+    r.err = readFile(capture / "err");
+    return r;
+  }
+
+  std::vector<std::string> files() const {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(work))
+      names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+};
+
+/// One line on stderr, starting "mbobs: error: ", containing `part`.
+void checkOneLineError(const Result& r, const std::string& part) {
+  INFO("stderr: " << r.err);
+  const auto errLines = lines(r.err);
+  REQUIRE(errLines.size() == 1);
+  CHECK(errLines[0].rfind("mbobs: error: ", 0) == 0);
+  CHECK(contains(errLines[0], part));
+}
+
+const std::string kFourBarHeader =
+    "t,q0,q1,q2,q3,q4,qp0,qp1,qp2,qp3,qp4,qpp0,qpp1,qpp2,qpp3,qpp4";
+
+}  // namespace
+
+TEST_CASE("simulate writes the trajectory CSV and prints its figures", "[cli]") {
+  Sandbox box;
+  const auto r = box.run("simulate fourbar --duration 10 --dt 0.005 --formulation ali3p --out traj.csv");
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  CHECK(r.err.empty());
+  CHECK(contains(r.out, "traj.csv"));
+  CHECK(contains(r.out, "2000 steps"));
+  CHECK(contains(r.out, "max constraint residual"));
+  CHECK(contains(r.out, "max velocity residual"));
+  CHECK(contains(r.out, "relative energy drift"));
+  CHECK(contains(r.out, "non-converged steps"));
+
+  const auto csv = lines(readFile(box.work / "traj.csv"));
+  REQUIRE(csv.size() == 2002);  // header + 2001 rows, t = 0 ... 10 s
+  CHECK(csv[0] == kFourBarHeader);
+  CHECK(csv[1].rfind("0,", 0) == 0);
+  CHECK(std::count(csv[1].begin(), csv[1].end(), ',') == 15);
+  CHECK(std::stod(csv[2].substr(0, csv[2].find(','))) == Approx(0.005));
+  CHECK(std::stod(csv.back().substr(0, csv.back().find(','))) == Approx(10.0));
+  // The first row is the consistent initial state (spec §1.3.5): x1 = 1, y1 = √3.
+  std::istringstream first(csv[1]);
+  std::string cell;
+  std::vector<double> values;
+  while (std::getline(first, cell, ',')) values.push_back(std::stod(cell));
+  REQUIRE(values.size() == 16);
+  CHECK(values[1] == Approx(1.0).margin(1e-12));
+  CHECK(values[2] == Approx(1.7320508075688772).margin(1e-12));
+  // Nothing but the named file is left behind (no temporary file).
+  CHECK(box.files() == std::vector<std::string>{"traj.csv"});
+}
+
+TEST_CASE("simulate with --formulation matrixr", "[cli]") {
+  Sandbox box;
+  const auto r = box.run("simulate fourbar --formulation matrixr --out r.csv");
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  const auto csv = lines(readFile(box.work / "r.csv"));
+  REQUIRE(csv.size() == 2002);
+  CHECK(csv[0] == kFourBarHeader);
+}
+
+TEST_CASE("simulate writes <model>-<formulation>.csv by default and never replaces it",
+          "[cli]") {
+  Sandbox box;
+  REQUIRE(box.run("simulate fourbar --duration 0.1").exitCode == 0);
+  REQUIRE(box.files() == std::vector<std::string>{"fourbar-ali3p.csv"});
+  CHECK(lines(readFile(box.work / "fourbar-ali3p.csv")).size() == 22);
+
+  // An existing file at the default path stays as it was.
+  std::ofstream(box.work / "fourbar-ali3p.csv") << "precious\n";
+  const auto refused = box.run("simulate fourbar --duration 0.1");
+  CHECK(refused.exitCode != 0);
+  checkOneLineError(refused, "fourbar-ali3p.csv");
+  CHECK(contains(refused.err, "--force"));
+  CHECK(readFile(box.work / "fourbar-ali3p.csv") == "precious\n");
+  CHECK(box.files() == std::vector<std::string>{"fourbar-ali3p.csv"});
+
+  // With --force it is replaced.
+  const auto forced = box.run("simulate fourbar --duration 0.1 --force");
+  CHECK(forced.exitCode == 0);
+  CHECK(lines(readFile(box.work / "fourbar-ali3p.csv")).size() == 22);
+}
+
+TEST_CASE("an unknown model is bad input, named in one line", "[cli]") {
+  Sandbox box;
+  const auto r = box.run("simulate nosuchmodel");
+  CHECK(r.exitCode == 2);
+  checkOneLineError(r, "'nosuchmodel'");
+  CHECK(contains(r.err, "fourbar"));  // lists what is available
+  CHECK(box.files().empty());
+}
+
+TEST_CASE("bad option values are bad input, named in one line", "[cli]") {
+  Sandbox box;
+  struct Case {
+    const char* arguments;
+    const char* named;
+  };
+  for (const Case c : {Case{"simulate fourbar --dt -0.005", "--dt"},
+                       Case{"simulate fourbar --dt 0", "--dt"},
+                       Case{"simulate fourbar --dt abc", "--dt"},
+                       Case{"simulate fourbar --duration 0", "--duration"},
+                       Case{"simulate fourbar --duration -3", "--duration"},
+                       Case{"simulate fourbar --formulation bogus", "bogus"},
+                       Case{"simulate fourbar --params missing.json", "missing.json"},
+                       Case{"simulate fourbar --no-such-option", "--no-such-option"},
+                       Case{"simulate", "MODEL"},
+                       Case{"frobnicate", "frobnicate"},
+                       Case{"--plugins /nonexistent/folder plugins", "/nonexistent/folder"}}) {
+    INFO(c.arguments);
+    const auto r = box.run(c.arguments);
+    CHECK(r.exitCode == 2);
+    checkOneLineError(r, c.named);
+  }
+  CHECK(box.files().empty());
+}
+
+TEST_CASE("model parameters from --params reach the model and are checked", "[cli]") {
+  Sandbox box;
+  std::ofstream(box.work / "light.json") << R"({"gravity_m_s2": -1.62})";
+  const auto ok = box.run("simulate fourbar --duration 0.1 --params light.json --out moon.csv");
+  INFO(ok.err);
+  CHECK(ok.exitCode == 0);
+
+  std::ofstream(box.work / "typo.json") << R"({"gravity": -1.62})";
+  const auto typo = box.run("simulate fourbar --duration 0.1 --params typo.json --out x.csv");
+  CHECK(typo.exitCode == 2);
+  checkOneLineError(typo, "gravity");
+  CHECK(contains(typo.err, "fourbar"));
+
+  std::ofstream(box.work / "broken.json") << "{\"gravity_m_s2\": }";
+  const auto broken = box.run("simulate fourbar --params broken.json --out x.csv");
+  CHECK(broken.exitCode == 2);
+  checkOneLineError(broken, "broken.json");
+  CHECK(contains(broken.err, "line 1"));
+  CHECK_FALSE(fs::exists(box.work / "x.csv"));
+}
+
+TEST_CASE("an unwritable output path is bad input and leaves nothing", "[cli]") {
+  Sandbox box;
+  const auto r = box.run("simulate fourbar --out /nonexistent/x.csv");
+  CHECK(r.exitCode == 2);
+  checkOneLineError(r, "/nonexistent/x.csv");
+
+  fs::create_directory(box.work / "folder");
+  const auto folder = box.run("simulate fourbar --out folder");
+  CHECK(folder.exitCode == 2);
+  checkOneLineError(folder, "folder");
+  CHECK(box.files() == std::vector<std::string>{"folder"});
+  CHECK(fs::is_empty(box.work / "folder"));
+}
+
+TEST_CASE("--help explains every option and exits 0", "[cli]") {
+  Sandbox box;
+  const auto main = box.run("--help");
+  CHECK(main.exitCode == 0);
+  for (const char* word : {"simulate", "plugins", "--plugins", "MBOBS_PLUGIN_PATH", "Exit codes"})
+    CHECK(contains(main.out, word));
+
+  const auto simulate = box.run("simulate --help");
+  CHECK(simulate.exitCode == 0);
+  for (const char* word : {"MODEL", "--duration", "--dt", "--formulation", "ali3p", "matrixr",
+                           "matrixr-euler", "lagrange-baumgarte", "--params", "--out", "--force",
+                           "seconds"})
+    CHECK(contains(simulate.out, word));
+
+  CHECK(box.run("plugins --help").exitCode == 0);
+  CHECK(box.run("--version").exitCode == 0);
+}
+
+TEST_CASE("plugins lists the model plugins of the build tree", "[cli]") {
+  Sandbox box;
+  const auto r = box.run("plugins");
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  const auto out = lines(r.out);
+  REQUIRE_FALSE(out.empty());
+  CHECK(contains(out[0], "KIND"));
+  CHECK(contains(out[0], "NAME"));
+  CHECK(contains(out[0], "VERSION"));
+  CHECK(contains(out[0], "DESCRIPTION"));
+  CHECK(contains(out[0], "FILE"));
+  CHECK(std::any_of(out.begin(), out.end(), [](const std::string& line) {
+    return line.rfind("model", 0) == 0 && contains(line, " fourbar ") &&
+           contains(line, "libmbobs_fourbar.so");
+  }));
+  CHECK(contains(r.out, "searched"));
+  // The test fixtures live in a folder that discovery does not search.
+  CHECK_FALSE(contains(r.out, "fixture"));
+}
