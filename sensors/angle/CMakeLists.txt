@@ -1,0 +1,8 @@
+# Angle sensor: a static library for tests and benchmarks, and the plugin the program loads.
+add_library(mbobs_sensor_angle STATIC angle.cpp)
+target_include_directories(mbobs_sensor_angle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mbobs_sensor_angle PUBLIC mbobs_core mbobs_sensor_planar
+                      PRIVATE mbobs_warnings)
+set_target_properties(mbobs_sensor_angle PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+mbobs_add_plugin(mbobs_angle SOURCES plugin.cpp LIBRARIES mbobs_sensor_angle)

@@ -1,0 +1,8 @@
+# Velocity sensor: a static library for tests and benchmarks, and the plugin the program loads.
+add_library(mbobs_sensor_velocity STATIC velocity.cpp)
+target_include_directories(mbobs_sensor_velocity PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mbobs_sensor_velocity PUBLIC mbobs_core PRIVATE mbobs_sensor_planar
+                      mbobs_warnings)
+set_target_properties(mbobs_sensor_velocity PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+mbobs_add_plugin(mbobs_velocity SOURCES plugin.cpp LIBRARIES mbobs_sensor_velocity)

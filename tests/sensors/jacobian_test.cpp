@@ -1,0 +1,109 @@
+// Every sensor's analytic Jacobians against central finite differences at random consistent
+// states of the linkages, for every body and a range of accelerometer positions and axes.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "accelerometer.hpp"
+#include "angle.hpp"
+#include "encoder.hpp"
+#include "gyroscope.hpp"
+#include "sensor_test_support.hpp"
+#include "velocity.hpp"
+
+using namespace sensor_test;
+using nlohmann::json;
+namespace s = mbobs::sensors;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+constexpr int kStates = 25;
+
+void requireMatch(const Eigen::RowVectorXd& a, const Eigen::RowVectorXd& fd, const char* what) {
+  for (Eigen::Index k = 0; k < a.size(); ++k) {
+    INFO(what << "[" << k << "]: analytic " << a[k] << ", finite differences " << fd[k]);
+    CHECK(std::abs(a[k] - fd[k]) <= 1e-6 * std::max(1.0, std::abs(fd[k])));
+  }
+}
+
+void checkAgainstFiniteDifferences(const mbobs::Sensor& sensor, const State& state,
+                                   bool angular = false) {
+  INFO("sensor " << sensor.name() << "\nq = " << state.q.transpose() << "\nqp = "
+                 << state.qp.transpose() << "\nqpp = " << state.qpp.transpose());
+  const auto a = analytic(sensor, state);
+  const auto fd = finiteDifferences(sensor, state, angular);
+  requireMatch(a.hq, fd.hq, "dh/dq");
+  requireMatch(a.hqp, fd.hqp, "dh/dqp");
+  requireMatch(a.hqpp, fd.hqpp, "dh/dqpp");
+  if (!sensor.dependsOnAcceleration()) CHECK(a.hqpp.isZero(0.0));
+}
+
+// Positions [c1, c2] (m) and axes β (rad): those of spec §7.3 plus off-axis ones.
+const double kPositions[][2] = {{0, 0}, {2, 0}, {3, 0}, {4, 0}, {1.3, -0.7}, {0, 0.5}, {-0.4, 2.2}};
+const double kAxes[] = {0.0, pi / 2, -pi / 4, pi / 2 + pi / 10, -pi / 2 - pi / 10, pi, 2.3};
+
+}  // namespace
+
+TEST_CASE("sensors: analytic Jacobians match central finite differences") {
+  std::mt19937 rng(20240611);
+  for (const auto& model : models()) {
+    SECTION(model->name()) {
+      const auto bodies = model->planarBodies();
+      REQUIRE(!bodies.empty());
+      std::vector<std::unique_ptr<mbobs::Sensor>> sensors, angles;
+      for (const auto& body : bodies) {
+        sensors.push_back(make<s::Gyroscope>(*model, {{"attach", body.name}}));
+        angles.push_back(make<s::Angle>(*model, {{"attach", body.name}}));
+        for (const auto& c : kPositions)
+          for (const double beta : kAxes)
+            sensors.push_back(make<s::Accelerometer>(
+                *model, {{"attach", body.name}, {"position_m", {c[0], c[1]}},
+                         {"axis_angle_rad", beta}}));
+        // Another gravity vector of the sensor's own.
+        sensors.push_back(make<s::Accelerometer>(
+            *model, {{"attach", body.name}, {"position_m", {1.0, 0.25}},
+                     {"axis_angle_rad", 0.4}, {"gravity_m_s2", {3.0, -7.0}}}));
+      }
+      for (const auto& name : model->coordinateNames()) {
+        sensors.push_back(make<s::Encoder>(*model, {{"attach", name}}));
+        sensors.push_back(make<s::Velocity>(*model, {{"attach", name}}));
+      }
+      for (int i = 0; i < kStates; ++i) {
+        const State state = randomState(*model, rng);
+        for (const auto& sensor : sensors) checkAgainstFiniteDifferences(*sensor, state);
+        for (const auto& sensor : angles) checkAgainstFiniteDifferences(*sensor, state, true);
+      }
+    }
+  }
+}
+
+TEST_CASE("sensors: Jacobians off the constraint manifold and far from the origin") {
+  // The Jacobians are partial derivatives of the formulas, valid at any (q, q̇, q̈): also at
+  // states that violate the constraints (as a filter's predicted state does).
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-5.0, 5.0);
+  for (const auto& model : models()) {
+    SECTION(model->name()) {
+      std::vector<std::unique_ptr<mbobs::Sensor>> sensors;
+      for (const auto& body : model->planarBodies()) {
+        sensors.push_back(make<s::Gyroscope>(*model, {{"attach", body.name}}));
+        sensors.push_back(make<s::Accelerometer>(
+            *model, {{"attach", body.name}, {"position_m", {2.0, -1.0}},
+                     {"axis_angle_rad", 1.0}}));
+      }
+      const auto n = model->coordinateCount();
+      for (int i = 0; i < 20; ++i) {
+        State state{Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n)};
+        for (Eigen::Index k = 0; k < n; ++k) {
+          state.q[k] = u(rng);
+          state.qp[k] = u(rng);
+          state.qpp[k] = 4.0 * u(rng);
+        }
+        for (const auto& sensor : sensors) checkAgainstFiniteDifferences(*sensor, state);
+      }
+    }
+  }
+}
