@@ -1,0 +1,15 @@
+#include "dekf.hpp"
+#include "mbobs/export_plugin.hpp"
+
+namespace {
+std::unique_ptr<mbobs::Filter> create() { return std::make_unique<mbobs::filters::Dekf>(); }
+const mbobs::PluginDescriptor* describe() {
+  static const mbobs::PluginDescriptor descriptor{
+      mbobs::kPluginAbiVersion, mbobs::PluginKind::filter, "DEKF", "1.0.0",
+      "Discrete EKF on the independent coordinates, forward-Euler prediction (reference §6.3)",
+      nullptr, nullptr, &create};
+  return &descriptor;
+}
+}  // namespace
+
+MBOBS_EXPORT_PLUGIN(describe)

@@ -1,0 +1,16 @@
+#include "mbobs/export_plugin.hpp"
+#include "ukf.hpp"
+
+namespace {
+std::unique_ptr<mbobs::Filter> create() { return std::make_unique<mbobs::filters::Ukf>(); }
+const mbobs::PluginDescriptor* describe() {
+  static const mbobs::PluginDescriptor descriptor{
+      mbobs::kPluginAbiVersion, mbobs::PluginKind::filter, "UKF", "1.0.0",
+      "Unscented KF on the independent coordinates, Lagrange-Baumgarte + trapezoidal sigma "
+      "points (reference §6.4)",
+      nullptr, nullptr, &create};
+  return &descriptor;
+}
+}  // namespace
+
+MBOBS_EXPORT_PLUGIN(describe)

@@ -1,0 +1,274 @@
+#include "ukf.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include "mbobs/json_reader.hpp"
+
+namespace mbobs::filters {
+namespace {
+// Element loops instead of q(indices) views: an Eigen view indexed by a std::vector copies the
+// vector, which would allocate at every step.
+void setIndependent(VectorRef q, const std::vector<int>& ind, ConstVectorRef z) {
+  for (std::size_t i = 0; i < ind.size(); ++i) q[ind[i]] = z[static_cast<Eigen::Index>(i)];
+}
+/// out = [z; ż] of a full state.
+void independentState(const State& s, const std::vector<int>& ind, VectorRef out) {
+  const auto f = static_cast<Eigen::Index>(ind.size());
+  for (Eigen::Index i = 0; i < f; ++i) {
+    out[i] = s.q[ind[static_cast<std::size_t>(i)]];
+    out[f + i] = s.qp[ind[static_cast<std::size_t>(i)]];
+  }
+}
+}  // namespace
+
+UnscentedWeights unscentedWeights(int dimension, double alpha, double beta, double kappa) {
+  const double L = static_cast<double>(dimension);
+  const double c = alpha * alpha * (L + kappa);  // L + λ, without the cancellation of λ + L
+  UnscentedWeights w;
+  w.lambda = c - L;
+  w.gamma = std::sqrt(c);
+  w.mean0 = w.lambda / c;
+  w.covariance0 = w.mean0 + (1.0 - alpha * alpha + beta);
+  w.others = 1.0 / (2.0 * c);
+  return w;
+}
+
+void Ukf::initialize(const FilterSetup& setup) {
+  model_ = setup.model;
+  sensors_ = setup.sensors;
+  dt_ = setup.dt;
+  JsonReader reader(setup.parameters, "filter 'UKF' parameters");
+  const auto noise = NoiseParameters::read(reader, NoiseParameters::defaultsFor("UKF", model_->name()));
+  const double alpha = reader.positiveNumber("alpha", 1e-3);
+  const double beta = reader.number("beta", 2.0);
+  const double kappa = reader.number("kappa", 0.0);
+  const std::string integrator = reader.string("integrator", "trapezoidal");
+  BaumgarteOptions baumgarte;
+  baumgarte.epsilon = reader.nonNegativeNumber("baumgarte_epsilon", baumgarte.epsilon);
+  baumgarte.omega = reader.nonNegativeNumber("baumgarte_omega", baumgarte.omega);
+  TrapezoidalOptions trapezoidal;
+  trapezoidal.tolerance = reader.positiveNumber("trapezoidal_tolerance", trapezoidal.tolerance);
+  trapezoidal.maxIterations = reader.integer("trapezoidal_max_iterations", trapezoidal.maxIterations);
+  minEigenvalue_ = reader.nonNegativeNumber("min_eigenvalue", 1e-12);
+  reader.finish();
+  if (integrator != "trapezoidal" && integrator != "euler")
+    throw InputError(reader.locationOf("integrator") + ": expected \"trapezoidal\" or \"euler\", got \"" +
+                     integrator + "\"");
+  if (trapezoidal.maxIterations < 1)
+    throw InputError(reader.locationOf("trapezoidal_max_iterations") + ": expected at least 1, got " +
+                     std::to_string(trapezoidal.maxIterations));
+  const int n = model_->coordinateCount();
+  const int f = model_->dofCount();
+  const int L = 2 * f;
+  const int p = sensors_->dimension();
+  if (!(alpha * alpha * (L + kappa) > 0.0))
+    throw InputError(reader.locationOf("kappa") + ": alpha²·(L + kappa) must be positive (L = " +
+                     std::to_string(L) + "), got kappa = " + std::to_string(kappa));
+  if (setup.measurementStd.size() != p)
+    throw InputError("filter 'UKF': " + std::to_string(setup.measurementStd.size()) +
+                     " measurement standard deviations for " + std::to_string(p) + " channels");
+  resolved_ = nlohmann::json::object();
+  noise.writeTo(resolved_);
+  resolved_["alpha"] = alpha;
+  resolved_["beta"] = beta;
+  resolved_["kappa"] = kappa;
+  resolved_["integrator"] = integrator;
+  resolved_["baumgarte_epsilon"] = baumgarte.epsilon;
+  resolved_["baumgarte_omega"] = baumgarte.omega;
+  resolved_["trapezoidal_tolerance"] = trapezoidal.tolerance;
+  resolved_["trapezoidal_max_iterations"] = trapezoidal.maxIterations;
+  resolved_["min_eigenvalue"] = minEigenvalue_;
+
+  weights_ = unscentedWeights(L, alpha, beta, kappa);
+  const int points = 2 * L + 1;
+  wm_ = Eigen::VectorXd::Constant(points, weights_.others);
+  wc_ = wm_;
+  wm_[0] = weights_.mean0;
+  wc_[0] = weights_.covariance0;
+
+  state_ = setup.initial;
+  auto solver = makeLagrangeBaumgarte(*model_, baumgarte);
+  stepper_ = integrator == "euler" ? makeForwardEuler(std::move(solver))
+                                   : makeTrapezoidal(std::move(solver), trapezoidal);
+  stepper_->reset();
+  kinematics_ = std::make_unique<Kinematics>(*model_);
+  points_.assign(static_cast<std::size_t>(points), State(n));
+
+  P_ = Eigen::MatrixXd::Zero(L, L);
+  P_.diagonal().head(f).setConstant(noise.initVarZ);
+  P_.diagonal().tail(f).setConstant(noise.initVarZp);
+  Qd_ = vanLoanPlantNoise(f, noise.transitionNoiseZp, noise.transitionNoiseZpp, dt_);
+  chol_.resize(L, L);
+  scratch_.resize(L, L);
+  sigma_.resize(L, points);
+  propagated_.resize(L, points);
+  dev_.resize(L, points);
+  weighted_.resize(L, points);
+  measured_.resize(p, points);
+  measuredDev_.resize(p, points);
+  dY_.resize(p, points);
+  dYw_.resize(p, points);
+  Pyy_.resize(p, p);
+  Pxy_.resize(L, p);
+  Kt_.resize(p, L);
+  x_.resize(L);
+  meanY_.resize(p);
+  nu_.resize(p);
+  rn_.resize(p);
+  dx_.resize(L);
+  variance_ = setup.measurementStd.array().square();
+  applied_ = 0;
+  lastCheckFailed_ = false;
+  health_ = {};
+}
+
+CovarianceLayout Ukf::layout() const {
+  CovarianceLayout l;
+  const int f = model_->dofCount();
+  for (int i = 0; i < f; ++i) {
+    l.position.push_back(i);
+    l.velocity.push_back(f + i);
+    l.acceleration.push_back(-1);
+  }
+  return l;
+}
+
+void Ukf::throwNotPositiveDefinite() {
+  if (!lastCheckFailed_) ++health_.notPositiveDefinite;
+  // Off the hot path: the run stops here, so allocating is fine.
+  std::ostringstream message;
+  message << "UKF: the covariance is not positive definite at t = " << state_.t << " s";
+  if (P_.allFinite()) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(P_, Eigen::EigenvaluesOnly);
+    message << " (smallest eigenvalue " << eigen.eigenvalues().minCoeff() << ")";
+  } else {
+    message << " (non-finite entries)";
+  }
+  message << "; the sigma points need every eigenvalue > min_eigenvalue = " << minEigenvalue_
+          << " (the reference aborts here, spec §9 #30)";
+  throw NumericalError(message.str());
+}
+
+void Ukf::drawSigmaPoints() {
+  const int f = model_->dofCount();
+  const int L = 2 * f;
+  const auto& ind = model_->independentIndices();
+  // Every eigenvalue of P above the threshold ⇔ P − threshold·I passes a Cholesky test.
+  chol_ = P_;
+  chol_.diagonal().array() -= minEigenvalue_;
+  {
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> test(chol_);
+    if (test.info() != Eigen::Success || !P_.allFinite()) throwNotPositiveDefinite();
+  }
+  chol_ = P_;
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(chol_);
+  if (llt.info() != Eigen::Success) throwNotPositiveDefinite();
+  chol_.triangularView<Eigen::StrictlyUpper>().setZero();  // chol_ = S, P = S Sᵀ
+  independentState(state_, ind, x_);
+  sigma_.col(0) = x_;
+  for (int i = 0; i < L; ++i) {
+    sigma_.col(2 * i + 1) = x_ + weights_.gamma * chol_.col(i);
+    sigma_.col(2 * i + 2) = x_ - weights_.gamma * chol_.col(i);
+  }
+}
+
+void Ukf::propagateSigmaPoints() {
+  const int f = model_->dofCount();
+  const auto& ind = model_->independentIndices();
+  for (Eigen::Index j = 0; j < sigma_.cols(); ++j) {
+    State& s = points_[static_cast<std::size_t>(j)];
+    s.q = state_.q;  // the position problem starts from the filter's current q
+    setIndependent(s.q, ind, sigma_.col(j).head(f));
+    const auto position = kinematics_->solvePosition(s.q);
+    if (!position.converged) ++health_.nonConvergedIterations;
+    kinematics_->solveVelocity(sigma_.col(j).tail(f), s.qp);
+    s.t = state_.t;
+    stepper_->accelerations(s.q, s.qp, s.t, s.qpp);
+    const auto report = stepper_->step(s, dt_);
+    if (!report.converged) ++health_.nonConvergedIterations;
+    independentState(s, ind, propagated_.col(j));
+  }
+  // X⁻ = X₀ + Σ w_m (X_j − X₀); P⁻ = Σ w_c (X_j − X⁻)(X_j − X⁻)ᵀ + Q_d.
+  dev_ = propagated_.colwise() - propagated_.col(0);
+  x_.noalias() = dev_ * wm_;
+  x_ += propagated_.col(0);
+  dev_ = propagated_.colwise() - x_;
+  weighted_.noalias() = dev_ * wc_.asDiagonal();
+  P_.noalias() = weighted_ * dev_.transpose();
+  P_ += Qd_;
+  symmetrize(P_);
+}
+
+void Ukf::update(const Measurement& measurement) {
+  const Eigen::Index p = sensors_->dimension();
+  for (Eigen::Index j = 0; j < measured_.cols(); ++j) {
+    const State& s = points_[static_cast<std::size_t>(j)];
+    sensors_->measure(s.q, s.qp, s.qpp, measured_.col(j));
+  }
+  measuredDev_ = measured_.colwise() - measured_.col(0);
+  meanY_.noalias() = measuredDev_ * wm_;
+  meanY_ += measured_.col(0);
+  // Gather the channels with a finite reading.
+  Eigen::Index k = 0;
+  for (Eigen::Index c = 0; c < p; ++c) {
+    if (!measurement.available[c]) continue;
+    const double nu = measurement.values[c] - meanY_[c];
+    if (!std::isfinite(nu)) {
+      ++health_.skippedNonFinite;
+      continue;
+    }
+    dY_.row(k) = measured_.row(c).array() - meanY_[c];
+    nu_[k] = nu;
+    rn_[k] = variance_[c];
+    ++k;
+  }
+  if (k == 0) return;
+  auto dY = dY_.topRows(k);
+  auto dYw = dYw_.topRows(k);
+  dYw.noalias() = dY * wc_.asDiagonal();
+  Eigen::Ref<Eigen::MatrixXd> Pyy = Pyy_.topLeftCorner(k, k);
+  Pyy.noalias() = dYw * dY.transpose();
+  Pyy.diagonal() += rn_.head(k);
+  auto Pxy = Pxy_.leftCols(k);
+  Pxy.noalias() = weighted_ * dY.transpose();
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(Pyy);
+  if (llt.info() != Eigen::Success) {
+    ++health_.notPositiveDefinite;
+    return;
+  }
+  // Kᵀ = P_yy⁻¹ P_xyᵀ; X⁺ = X⁻ + K ν; P⁺ = P⁻ − K P_yy Kᵀ = P⁻ − P_xy Kᵀ.
+  Eigen::Ref<Eigen::MatrixXd> Kt = Kt_.topRows(k);
+  Kt = Pxy.transpose();
+  llt.solveInPlace(Kt);
+  dx_.noalias() = Kt.transpose() * nu_.head(k);
+  x_ += dx_;
+  P_.noalias() -= Pxy * Kt;
+  symmetrize(P_);
+  applied_ = k;
+  ++health_.updates;
+}
+
+void Ukf::step(const Measurement& measurement) {
+  const int f = model_->dofCount();
+  const auto& ind = model_->independentIndices();
+  applied_ = 0;
+  drawSigmaPoints();
+  propagateSigmaPoints();
+  if (measurement.any()) update(measurement);
+  lastCheckFailed_ = !isPositiveDefinite(P_, scratch_);
+  if (lastCheckFailed_) ++health_.notPositiveDefinite;
+  // The filter's full state at X⁺, from the propagated central point.
+  state_.t += dt_;
+  state_.q = points_[0].q;
+  setIndependent(state_.q, ind, x_.head(f));
+  const auto position = kinematics_->solvePosition(state_.q);
+  if (!position.converged) ++health_.nonConvergedIterations;
+  kinematics_->solveVelocity(x_.tail(f), state_.qp);
+  stepper_->accelerations(state_.q, state_.qp, state_.t, state_.qpp);
+}
+
+}  // namespace mbobs::filters
