@@ -41,6 +41,7 @@ public:
   void reset() override {
     lambda_.setZero();
     previousAcceleration_.setZero();
+    started_ = false;
   }
   void accelerations(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef qpp) override {
     if (!matrixR_) matrixR_ = makeMatrixR(model_);
@@ -52,6 +53,8 @@ public:
     const double alpha = options_.penalty;
     const double h2 = 0.25 * dt * dt;
     const double tNew = s.t + dt;
+    if (!started_ && options_.startFromGivenAcceleration) previousAcceleration_ = s.qpp;
+    started_ = true;
     const auto& a = previousAcceleration_;
     // Trapezoidal rule written as q̇ = (2/Δt) q + q̂p, q̈ = (4/Δt²) q + q̂pp.
     qpHat_ = -((2.0 / dt) * s.q + s.qp);
@@ -123,6 +126,7 @@ private:
       qppHat_, work_, velocityTerm_, multiplierForce_, constraintResidual_;
   std::unique_ptr<LinearSolver> tangent_;
   std::unique_ptr<AccelerationSolver> matrixR_;
+  bool started_ = false;  ///< a step was taken since construction or reset()
 };
 
 }  // namespace

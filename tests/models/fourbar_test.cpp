@@ -14,12 +14,12 @@ TEST_CASE("four-bar: consistent initial position and accelerations match spec §
   const double expectedQpp[] = {1.72310504214, -0.99483515992, 1.16136609262, 0.388864776505,
                                 -0.99483515992};
   for (int i = 0; i < 5; ++i) {
-    CHECK(s.q[i] == Approx(expectedQ[i]).margin(1e-9));
+    CHECK(s.q[i] == Approx(expectedQ[i]).epsilon(0).margin(1e-9));
     CHECK(s.qp[i] == 0.0);
-    CHECK(s.qpp[i] == Approx(expectedQpp[i]).margin(1e-9));
+    CHECK(s.qpp[i] == Approx(expectedQpp[i]).epsilon(0).margin(1e-9));
   }
   const double expectedR[] = {-1.73205080757, 1, -1.16739550371, -0.390883627933, 1};
-  for (int i = 0; i < 5; ++i) CHECK(kinematics.R()(i, 0) == Approx(expectedR[i]).margin(1e-9));
+  for (int i = 0; i < 5; ++i) CHECK(kinematics.R()(i, 0) == Approx(expectedR[i]).epsilon(0).margin(1e-9));
 }
 
 namespace {
@@ -38,9 +38,9 @@ void checkTrajectory(const mbobs::Model& model, const Sample (&samples)[4]) {
     INFO("step " << sample.step);
     const auto row = sample.step;
     CHECK(trajectory.t[static_cast<std::size_t>(row)] == Approx(row * 5e-3));
-    CHECK(trajectory.q(row, 4) == Approx(sample.z).margin(1e-8));
-    CHECK(trajectory.qp(row, 4) == Approx(sample.zp).margin(1e-8));
-    CHECK(trajectory.qpp(row, 4) == Approx(sample.zpp).margin(1e-8));
+    CHECK(trajectory.q(row, 4) == Approx(sample.z).epsilon(0).margin(1e-8));
+    CHECK(trajectory.qp(row, 4) == Approx(sample.zp).epsilon(0).margin(1e-8));
+    CHECK(trajectory.qpp(row, 4) == Approx(sample.zpp).epsilon(0).margin(1e-8));
   }
 }
 }  // namespace

@@ -83,10 +83,17 @@ struct Ali3pOptions {
   /// pass leaves residuals of order (αΔt²/4)⁻¹; maxProjections = 1 reproduces the reference.
   double projectionTolerance = 1e-10;
   int maxProjections = 4;
+  /// The first step after construction or reset() normally integrates as if the previous
+  /// acceleration were 0 (the reference, spec §3.5 point 1). That start leaves a velocity error
+  /// Δt/2·q̈₀ that never decays, so the trajectory is only first-order accurate. If true, that
+  /// first step takes the q̈ passed to step() instead, which keeps the trapezoidal rule's second
+  /// order.
+  bool startFromGivenAcceleration = false;
 };
 /// Index-3 augmented Lagrangian with the trapezoidal rule, Newton–Raphson and mass-orthogonal
 /// projections of velocities and accelerations (ALI3-P, spec §3.5). Ignores the q̈ passed to
-/// step(): it integrates with its own previous projected acceleration (0 after reset()).
+/// step(): it integrates with its own previous projected acceleration (0 after reset(), or the
+/// q̈ passed to the first step with startFromGivenAcceleration).
 MBOBS_VISIBLE std::unique_ptr<TimeStepper> makeAli3p(const Model& model, Ali3pOptions options = {});
 
 /// Named formulations for the command line and experiment files: "ali3p", "matrixr"
