@@ -1,3 +1,4 @@
+#include "mbobs/index_ops.hpp"
 #include "mbobs/dynamics.hpp"
 #include "mbobs/kinematics.hpp"
 
@@ -19,8 +20,11 @@ public:
   }
   StepReport step(State& s, double dt) override {
     const auto& ind = model().independentIndices();
-    zpNew_ = s.qp(ind) + dt * s.qpp(ind);
-    s.q(ind) += dt * s.qp(ind);
+    for (std::size_t i = 0; i < ind.size(); ++i) {
+      const auto k = static_cast<Eigen::Index>(i);
+      zpNew_[k] = s.qp[ind[i]] + dt * s.qpp[ind[i]];
+      s.q[ind[i]] += dt * s.qp[ind[i]];
+    }
     const auto position = kinematics_.solvePosition(s.q);
     kinematics_.solveVelocity(zpNew_, s.qp);
     s.t += dt;

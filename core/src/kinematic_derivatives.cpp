@@ -1,3 +1,4 @@
+#include "mbobs/index_ops.hpp"
 #include "mbobs/kinematic_derivatives.hpp"
 
 namespace mbobs {
@@ -44,7 +45,7 @@ void KinematicDerivatives::compute(ConstVectorRef q, ConstVectorRef qp, ConstVec
   model_.constraintJacobianDot(q, Sc_, work_mn_);
   work_mn_ = cq_ - work_mn_;
   kinematics_.applySToColumns(work_mn_, dScDq_);
-  zpp_ = qpp(model_.independentIndices());
+  gather(qpp, model_.independentIndices(), zpp_);
   for (int i = 0; i < model_.dofCount(); ++i) {
     // R_{z,i} z̈ = −S Φ̇q(q, R_i) R z̈
     model_.constraintJacobianDot(q, R.col(i), work_mn_);

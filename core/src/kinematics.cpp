@@ -1,3 +1,4 @@
+#include "mbobs/index_ops.hpp"
 #include "mbobs/kinematics.hpp"
 
 #include <cmath>
@@ -37,8 +38,8 @@ Kinematics::~Kinematics() = default;
 void Kinematics::factorize() {
   const auto& dep = model_.dependentIndices();
   const auto& ind = model_.independentIndices();
-  phiDependent_ = phiq_(Eigen::all, dep);
-  phiIndependent_ = phiq_(Eigen::all, ind);
+  gatherColumns(phiq_, dep, phiDependent_);
+  gatherColumns(phiq_, ind, phiIndependent_);
   lu_->lu.compute(phiDependent_);
   const auto pivots = lu_->lu.matrixLU().diagonal().cwiseAbs();
   const double smallest = pivots.minCoeff();
@@ -60,7 +61,7 @@ void Kinematics::setConfiguration(ConstVectorRef q) {
     rhs_ = -phiIndependent_.col(i);
     delta_.noalias() = lu_->lu.solve(rhs_);
     R_.col(i).setZero();
-    R_(dep, i) = delta_;
+    scatter(delta_, dep, R_.col(i));
     R_(ind[static_cast<std::size_t>(i)], i) = 1.0;
   }
 }
@@ -74,7 +75,7 @@ PositionSolveReport Kinematics::solvePosition(VectorRef q) {
     model_.constraintJacobian(q, phiq_);
     factorize();
     delta_.noalias() = lu_->lu.solve(-phi_);
-    q(dep) += delta_;
+    scatterAdd(delta_, dep, q);
     model_.constraints(q, phi_);
     report.residualNorm = phi_.norm();
     ++report.iterations;
@@ -87,8 +88,8 @@ PositionSolveReport Kinematics::solvePosition(VectorRef q) {
 void Kinematics::solveVelocity(ConstVectorRef zp, VectorRef qp) {
   rhs_.noalias() = -phiIndependent_ * zp;
   delta_.noalias() = lu_->lu.solve(rhs_);
-  qp(model_.dependentIndices()) = delta_;
-  qp(model_.independentIndices()) = zp;
+  scatter(delta_, model_.dependentIndices(), qp);
+  scatter(zp, model_.independentIndices(), qp);
 }
 
 void Kinematics::solveAcceleration(ConstVectorRef qp, ConstVectorRef zpp, VectorRef qpp) {
@@ -96,18 +97,18 @@ void Kinematics::solveAcceleration(ConstVectorRef qp, ConstVectorRef zpp, Vector
   rhs_.noalias() = -phiIndependent_ * zpp;
   rhs_ -= velocityTerm_;
   delta_.noalias() = lu_->lu.solve(rhs_);
-  qpp(model_.dependentIndices()) = delta_;
-  qpp(model_.independentIndices()) = zpp;
+  scatter(delta_, model_.dependentIndices(), qpp);
+  scatter(zpp, model_.independentIndices(), qpp);
 }
 
 void Kinematics::applyS(ConstVectorRef c, VectorRef out) {
   delta_.noalias() = lu_->lu.solve(c);
-  out(model_.dependentIndices()) = delta_;
-  out(model_.independentIndices()).setZero();
+  scatter(delta_, model_.dependentIndices(), out);
+  fill(model_.independentIndices(), 0.0, out);
 }
 
 void Kinematics::applySTranspose(ConstVectorRef w, VectorRef out) {
-  rhs_ = w(model_.dependentIndices());
+  gather(w, model_.dependentIndices(), rhs_);
   out.noalias() = lu_->lu.transpose().solve(rhs_);
 }
 
@@ -116,8 +117,8 @@ void Kinematics::applySToColumns(ConstMatrixRef c, MatrixRef out) {
     rhs_ = c.col(j);
     delta_.noalias() = lu_->lu.solve(rhs_);
     auto column = out.col(j);
-    column(model_.dependentIndices()) = delta_;
-    column(model_.independentIndices()).setZero();
+    scatter(delta_, model_.dependentIndices(), column);
+    fill(model_.independentIndices(), 0.0, column);
   }
 }
 

@@ -1,3 +1,4 @@
+#include "mbobs/index_ops.hpp"
 #include "mbobs/dynamics.hpp"
 #include "mbobs/kinematics.hpp"
 
@@ -31,9 +32,9 @@ public:
 
   StepReport step(State& s, double dt) override {
     const auto& ind = model().independentIndices();
-    z_ = s.q(ind);
-    zp_ = s.qp(ind);
-    zpp_ = s.qpp(ind);
+    gather(s.q, ind, z_);
+    gather(s.qp, ind, zp_);
+    gather(s.qpp, ind, zpp_);
     zppNew_ = zpp_;
     const double tNew = s.t + dt;
     StepReport report;
@@ -42,11 +43,11 @@ public:
       qOld_ = s.q;
       zNew_ = z_ + dt * zp_ + (0.25 * dt * dt) * (zpp_ + zppNew_);
       zpNew_ = zp_ + (0.5 * dt) * (zpp_ + zppNew_);
-      s.q(ind) = zNew_;
+      scatter(zNew_, ind, s.q);
       kinematics_.solvePosition(s.q);
       kinematics_.solveVelocity(zpNew_, s.qp);
       solver_->accelerations(s.q, s.qp, tNew, s.qpp);
-      zppNew_ = s.qpp(ind);
+      gather(s.qpp, ind, zppNew_);
       ++report.iterations;
       report.correctionNorm = (qOld_ - s.q).norm();
       if (report.correctionNorm <= options_.tolerance) {

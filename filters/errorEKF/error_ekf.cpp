@@ -1,5 +1,6 @@
 #include "error_ekf.hpp"
 
+#include "mbobs/index_ops.hpp"
 #include "mbobs/json_reader.hpp"
 
 namespace mbobs::filters {
@@ -88,9 +89,10 @@ void ErrorEkf::step(const Measurement& measurement) {
   }
   if (!isPositiveDefinite(P_, scratch_)) ++health_.notPositiveDefinite;
   // 4. Correction on the manifold, then the error is reset (implicitly: δx⁻ = 0 next step).
-  zp_ = state_.qp(ind) + dx_.tail(f);
+  gather(state_.qp, ind, zp_);
+  zp_ += dx_.tail(f);
   if (positionProblemCorrection_) {
-    state_.q(ind) += dx_.head(f);
+    scatterAdd(dx_.head(f), ind, state_.q);
     const auto position = kinematics_->solvePosition(state_.q);
     if (!position.converged) ++health_.nonConvergedIterations;
   } else {

@@ -1,5 +1,6 @@
 #include "error_ekf_fe.hpp"
 
+#include "mbobs/index_ops.hpp"
 #include "mbobs/json_reader.hpp"
 
 namespace mbobs::filters {
@@ -83,7 +84,9 @@ CovarianceLayout ErrorEkfFe::layout() const {
 }
 
 Eigen::VectorXd ErrorEkfFe::forceEstimate() const {
-  return stepper_->extraForce()(model_->independentIndices());
+  Eigen::VectorXd force(model_->dofCount());
+  gather(stepper_->extraForce(), model_->independentIndices(), force);
+  return force;
 }
 
 void ErrorEkfFe::step(const Measurement& measurement) {
@@ -116,10 +119,12 @@ void ErrorEkfFe::step(const Measurement& measurement) {
   }
   if (!isPositiveDefinite(P_, scratch_)) ++health_.notPositiveDefinite;
   // Corrections: position and velocity on the manifold, acceleration through the force.
-  zp_ = state_.qp(ind) + dx_.segment(f, f);
-  zpp_ = state_.qpp(ind) + dx_.segment(2 * f, f);
+  gather(state_.qp, ind, zp_);
+  zp_ += dx_.segment(f, f);
+  gather(state_.qpp, ind, zpp_);
+  zpp_ += dx_.segment(2 * f, f);
   if (positionProblemCorrection_) {
-    state_.q(ind) += dx_.head(f);
+    scatterAdd(dx_.head(f), ind, state_.q);
     const auto position = kinematics_->solvePosition(state_.q);
     if (!position.converged) ++health_.nonConvergedIterations;
   } else {
@@ -134,7 +139,7 @@ void ErrorEkfFe::step(const Measurement& measurement) {
   MR_.noalias() = M_ * R;
   reducedMass_.noalias() = R.transpose() * MR_;
   force_.noalias() = reducedMass_ * dx_.segment(2 * f, f);
-  stepper_->extraForce()(ind) += force_;
+  scatterAdd(force_, ind, stepper_->extraForce());
   kinematics_->solveAcceleration(state_.qp, zpp_, state_.qpp);
 }
 
