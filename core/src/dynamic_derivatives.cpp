@@ -72,7 +72,8 @@ void DynamicDerivatives::compute(ConstVectorRef q, ConstVectorRef qp, double t,
   kinematics_.applySToColumns(phiqDot_, SPhiqDot_);
   work_nn_ = C_;
   work_nn_.noalias() -= 2.0 * (M_ * SPhiqDot_);
-  dQbarDqp_.noalias() = -R.transpose() * work_nn_;
+  dQbarDqp_.noalias() = R.transpose() * work_nn_;
+  dQbarDqp_ = -dQbarDqp_;
   // ∂z̈/∂ż = M̄⁻¹ ∂Q̄/∂q̇ R
   work_fn_.leftCols(f).noalias() = dQbarDqp_ * R;
   for (int j = 0; j < f; ++j) {
@@ -91,7 +92,8 @@ void DynamicDerivatives::compute(ConstVectorRef q, ConstVectorRef qp, double t,
   // whose entry i is −(Φ̇q(q, R_i)ᵀ u)_k with u = Sᵀ w.
   work_nn_ = K_;
   work_nn_.noalias() += M_ * dScDq_;
-  dQbarDq_.noalias() = -R.transpose() * work_nn_;
+  dQbarDq_.noalias() = R.transpose() * work_nn_;
+  dQbarDq_ = -dQbarDq_;
   kinematics_.applySTranspose(w_, u_);
   for (int i = 0; i < f; ++i) {
     model_.constraintJacobianDot(q, R.col(i), work_mn_);

@@ -109,7 +109,12 @@ void Kinematics::applyS(ConstVectorRef c, VectorRef out) {
 
 void Kinematics::applySTranspose(ConstVectorRef w, VectorRef out) {
   gather(w, model_.dependentIndices(), rhs_);
-  out.noalias() = lu_->lu.transpose().solve(rhs_);
+  // P Φd = L U, so Φdᵀ x = w is Uᵀ Lᵀ (P x) = w: two triangular solves in place, then Pᵀ.
+  // (Eigen's transpose().solve() allocates a temporary.)
+  const auto& lu = lu_->lu.matrixLU();
+  lu.triangularView<Eigen::Upper>().transpose().solveInPlace(rhs_);
+  lu.triangularView<Eigen::UnitLower>().transpose().solveInPlace(rhs_);
+  out.noalias() = lu_->lu.permutationP().transpose() * rhs_;
 }
 
 void Kinematics::applySToColumns(ConstMatrixRef c, MatrixRef out) {

@@ -1,0 +1,142 @@
+// No filter step allocates: every workspace is sized in initialize(). malloc is interposed in
+// this executable, so allocations anywhere (the filter, core, Eigen, the standard library)
+// are counted while `counting` is set.
+#include <atomic>
+#include <cstdlib>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "protocol.hpp"
+#ifdef HAVE_MBOBS_FILTER_ERROREKF
+#include "error_ekf.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_ERROREKF_FE
+#include "error_ekf_fe.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_DEKF
+#include "dekf.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_UKF
+#include "ukf.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_CEKF
+#include "cekf.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_SCKF
+#include "sckf.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_DIEKFPM
+#include "diekf_pm.hpp"
+#endif
+
+#if defined(__SANITIZE_ADDRESS__)
+#define MBOBS_COUNT_ALLOCATIONS 0
+#else
+#define MBOBS_COUNT_ALLOCATIONS 1
+#endif
+
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+}  // namespace
+
+#if MBOBS_COUNT_ALLOCATIONS
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void* malloc(std::size_t size) {
+  if (counting.load(std::memory_order_relaxed)) {
+    allocations.fetch_add(1, std::memory_order_relaxed);
+    // To find an allocation: MBOBS_ABORT_ON_ALLOCATION=1 gdb -ex run -ex bt test_filters
+    static const bool abortOnAllocation = __libc_malloc(0) && std::getenv("MBOBS_ABORT_ON_ALLOCATION");
+    if (abortOnAllocation) std::abort();
+  }
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, std::size_t size) {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(pointer, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(alignment, size);
+}
+}
+#endif
+
+namespace {
+
+struct Candidate {
+  std::string name;
+  std::function<std::unique_ptr<mbobs::Filter>()> make;
+};
+
+std::vector<Candidate> candidates() {
+  std::vector<Candidate> out;
+#ifdef HAVE_MBOBS_FILTER_ERROREKF
+  out.push_back({"errorEKF", [] { return std::make_unique<mbobs::filters::ErrorEkf>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_ERROREKF_FE
+  out.push_back({"errorEKF_FE", [] { return std::make_unique<mbobs::filters::ErrorEkfFe>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_DEKF
+  out.push_back({"DEKF", [] { return std::make_unique<mbobs::filters::Dekf>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_UKF
+  out.push_back({"UKF", [] { return std::make_unique<mbobs::filters::Ukf>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_CEKF
+  out.push_back({"CEKF", [] { return std::make_unique<mbobs::filters::Cekf>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_SCKF
+  out.push_back({"SCKF", [] { return std::make_unique<mbobs::filters::Sckf>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_DIEKFPM
+  out.push_back({"DIEKFpm", [] { return std::make_unique<mbobs::filters::DiekfPm>(); }});
+#endif
+  return out;
+}
+
+long allocationsOverSteps(mbobs::Filter& filter, const std::vector<mbobs::Measurement>& readings,
+                          std::size_t first, std::size_t count) {
+  allocations = 0;
+  counting = true;
+  for (std::size_t i = first; i < first + count; ++i) filter.step(readings[i]);
+  counting = false;
+  return allocations.load();
+}
+
+}  // namespace
+
+TEST_CASE("no filter step allocates memory", "[filters][allocation]") {
+  if (!MBOBS_COUNT_ALLOCATIONS) {
+    WARN("allocation counting is disabled under AddressSanitizer");
+    return;
+  }
+  for (const std::string model : {"fourbar", "fivebar"}) {
+    // Readings at every step on one sensor, every 3rd on the other: steps with all, some and
+    // no channels available.
+    std::vector<testing::SensorRequest> sensors;
+    if (model == "fourbar")
+      sensors = {{"gyroscope", {{"attach", "coupler"}}}, {"encoder", {{"attach", "crank"}, {"period_s", 0.015}}}};
+    else
+      sensors = {{"encoder", {{"attach", "crank1"}}}, {"encoder", {{"attach", "crank2"}, {"period_s", 0.015}}}};
+    testing::Protocol protocol(model, sensors, 3, 0.5);
+    for (const auto& candidate : candidates()) {
+      INFO(model << " " << candidate.name);
+      auto filter = candidate.make();
+      filter->initialize(protocol.setup);
+      for (std::size_t i = 0; i < 10; ++i) filter->step(protocol.measurements[i]);  // warm-up
+      CHECK(allocationsOverSteps(*filter, protocol.measurements, 10, 60) == 0);
+    }
+  }
+}
