@@ -54,6 +54,7 @@ int run(int argc, char** argv) {
                  "and the installed and build-tree plugin folders; repeatable, the first "
                  "given is searched first")
       ->type_name("DIR")
+      ->allow_extra_args(false)  // one folder per --plugins: `--plugins DIR simulate` works
       ->check(CLI::Validator(CLI::ExistingDirectory).description(""));
   app.footer(
       "Environment:\n"
@@ -72,27 +73,33 @@ int run(int argc, char** argv) {
   // subcommand falls through to here and is reported below, as is an unknown command.
   app.allow_extras();
 
+  const auto unknownCommand = [&] {
+    const auto extras = app.remaining();
+    if (!app.get_subcommands().empty() || extras.empty() || extras.front().rfind('-', 0) == 0)
+      return false;
+    std::string names;
+    for (const auto& command : commands)
+      names += (names.empty() ? "" : ", ") + command.app->get_name();
+    reportError("unknown command '" + extras.front() + "'; commands: " + names +
+                " (see `mbobs --help`)");
+    return true;
+  };
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    // `mbobs frobnicate --help` is an unknown command, not a request for the main help.
+    if (e.get_exit_code() == 0 && unknownCommand()) return kExitBadInput;
     const int code = app.exit(e);  // prints help, the version or the error
     return code == 0 ? kExitOk : kExitBadInput;
   }
+  if (unknownCommand()) return kExitBadInput;
   const auto extras = app.remaining();
   if (!extras.empty()) {
     std::string list;
     for (const auto& extra : extras) list += (list.empty() ? "'" : ", '") + extra + "'";
-    const bool unknownCommand = app.get_subcommands().empty() && extras.front().rfind('-', 0) != 0;
-    if (unknownCommand) {
-      std::string names;
-      for (const auto& command : commands)
-        names += (names.empty() ? "" : ", ") + command.app->get_name();
-      reportError("unknown command '" + extras.front() + "'; commands: " + names +
-                  " (see `mbobs --help`)");
-    } else {
-      reportError("unexpected argument" + std::string(extras.size() > 1 ? "s " : " ") + list +
-                  " (see `" + helpCommand(app) + "`)");
-    }
+    reportError("unexpected argument" + std::string(extras.size() > 1 ? "s " : " ") + list +
+                " (see `" + helpCommand(app) + "`)");
     return kExitBadInput;
   }
 

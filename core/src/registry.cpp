@@ -63,6 +63,28 @@ std::string dlerrorText(const std::string& what) {
   return what.substr(textBegin, end - textBegin);
 }
 
+/// The folder holding the running core library (libmbobs.so), canonical; "" if unknown.
+std::string coreLibraryFolder() {
+  static const int anchor = 0;  // an object inside this library
+  boost::dll::fs::error_code ec;
+  const auto location = boost::dll::symbol_location_ptr(&anchor, ec);
+  if (ec) return {};
+  std::error_code fsEc;
+  const auto folder = fs::canonical(fs::path(location.string()).parent_path(), fsEc);
+  return fsEc ? std::string() : folder.string();
+}
+
+/// Whether a compiled-in plugin folder, <libdir>/mbobs/plugins, belongs to the same tree as
+/// the running core library (which lives in <libdir>). Plugins of another tree were built
+/// against another copy of the core and must not be mixed with this one.
+bool belongsToCore(const std::string& pluginFolder, const std::string& coreFolder) {
+  if (coreFolder.empty()) return true;
+  const fs::path libdir = fs::path(pluginFolder).lexically_normal().parent_path().parent_path();
+  std::error_code ec;
+  const auto canonical = fs::weakly_canonical(libdir, ec);
+  return !ec && canonical == fs::path(coreFolder);
+}
+
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -110,8 +132,9 @@ std::vector<std::string> PluginRegistry::Impl::searchPaths() const {
   boost::dll::fs::error_code ec;
   const auto program = boost::dll::program_location(ec);
   if (!ec) folders.push_back((program.parent_path() / ".." / "lib" / "mbobs" / "plugins").string());
-  folders.push_back(MBOBS_INSTALL_PLUGIN_DIR);
-  folders.push_back(MBOBS_BUILD_PLUGIN_DIR);
+  const auto core = coreLibraryFolder();
+  if (belongsToCore(MBOBS_INSTALL_PLUGIN_DIR, core)) folders.push_back(MBOBS_INSTALL_PLUGIN_DIR);
+  if (belongsToCore(MBOBS_BUILD_PLUGIN_DIR, core)) folders.push_back(MBOBS_BUILD_PLUGIN_DIR);
 
   std::vector<std::string> unique;
   for (const auto& folder : folders) {

@@ -195,6 +195,7 @@ TEST_CASE("bad option values are bad input, named in one line", "[cli]") {
                        Case{"simulate fourbar --no-such-option", "--no-such-option"},
                        Case{"simulate", "MODEL"},
                        Case{"frobnicate", "frobnicate"},
+                       Case{"frobnicate --help", "frobnicate"},
                        Case{"--plugins /nonexistent/folder plugins", "/nonexistent/folder"}}) {
     INFO(c.arguments);
     const auto r = box.run(c.arguments);
@@ -239,7 +240,7 @@ TEST_CASE("an unwritable output path is bad input and leaves nothing", "[cli]") 
   CHECK(fs::is_empty(box.work / "folder"));
 }
 
-TEST_CASE("--help explains every option and exits 0", "[cli]") {
+TEST_CASE("the --help output explains every option and exits 0", "[cli]") {
   Sandbox box;
   const auto main = box.run("--help");
   CHECK(main.exitCode == 0);
@@ -276,4 +277,21 @@ TEST_CASE("plugins lists the model plugins of the build tree", "[cli]") {
   CHECK(contains(r.out, "searched"));
   // The test fixtures live in a folder that discovery does not search.
   CHECK_FALSE(contains(r.out, "fixture"));
+}
+
+TEST_CASE("the --plugins option takes one folder per use, before or after the command", "[cli]") {
+  Sandbox box;
+  fs::create_directory(box.work / "extra");
+  fs::create_directory(box.work / "more");
+  const auto before = box.run("--plugins extra --plugins more simulate fourbar --duration 0.1 --out a.csv");
+  INFO(before.err);
+  CHECK(before.exitCode == 0);
+  const auto listing = box.run("plugins --plugins extra --plugins more");
+  INFO(listing.err);
+  REQUIRE(listing.exitCode == 0);
+  const auto extra = listing.out.find((box.work / "extra").string());
+  const auto more = listing.out.find((box.work / "more").string());
+  REQUIRE(extra != std::string::npos);
+  REQUIRE(more != std::string::npos);
+  CHECK(extra < more);  // searched in the order given
 }

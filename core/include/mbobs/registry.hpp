@@ -5,7 +5,9 @@
 ///
 /// Search order: folders given with addSearchPath (the CLI's --plugins), then the
 /// colon-separated MBOBS_PLUGIN_PATH, then <executable dir>/../lib/mbobs/plugins, then the
-/// install prefix's plugin folder, then the build tree's plugin folder.
+/// install prefix's plugin folder, then the build tree's plugin folder. The last two are
+/// compiled in and searched only by the core library of their own tree (an installed core
+/// never loads build-tree plugins, a build-tree core never loads installed ones).
 #include <memory>
 #include <string>
 #include <vector>
