@@ -27,5 +27,7 @@ struct Command {
 Command addSimulateCommand(CLI::App& parent);
 /// `mbobs plugins`: every plugin found, and the libraries that were skipped.
 Command addPluginsCommand(CLI::App& parent);
+/// `mbobs estimate MODEL --filter NAME --sensors SPEC...`: one filter on the reference protocol.
+Command addEstimateCommand(CLI::App& parent);
 
 }  // namespace mbobs::cli

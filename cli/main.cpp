@@ -68,7 +68,8 @@ int run(int argc, char** argv) {
     return "mbobs: error: " + oneLine(e.what()) + " (see `" + helpCommand(*parser) + "`)\n";
   });
 
-  const std::vector<Command> commands{addSimulateCommand(app), addPluginsCommand(app)};
+  const std::vector<Command> commands{addSimulateCommand(app), addEstimateCommand(app),
+                                      addPluginsCommand(app)};
   // Set after the subcommands exist so they do not inherit it: an unknown option of a
   // subcommand falls through to here and is reported below, as is an unknown command.
   app.allow_extras();

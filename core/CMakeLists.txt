@@ -12,4 +12,22 @@ target_link_libraries(mbobs_core
 target_compile_definitions(mbobs_core PRIVATE
   MBOBS_BUILD_PLUGIN_DIR="${MBOBS_PLUGIN_OUTPUT_DIR}"
   MBOBS_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${MBOBS_PLUGIN_INSTALL_DIR}")
-set_target_properties(mbobs_core PROPERTIES OUTPUT_NAME mbobs VERSION ${PROJECT_VERSION})
+set_target_properties(mbobs_core PROPERTIES OUTPUT_NAME mbobs EXPORT_NAME core VERSION ${PROJECT_VERSION})
+
+# Installed: the library, its headers, the plugin author's header and CMake helper, and a
+# CMake package so an out-of-tree plugin can do find_package(mbobs CONFIG) + mbobs_add_plugin().
+install(TARGETS mbobs_core EXPORT mbobsTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/mbobs DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/plugins/include/mbobs/export_plugin.hpp
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mbobs)
+set(MBOBS_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/mbobs)
+install(EXPORT mbobsTargets NAMESPACE mbobs:: DESTINATION ${MBOBS_CMAKE_INSTALL_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/mbobsConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/mbobsConfig.cmake INSTALL_DESTINATION ${MBOBS_CMAKE_INSTALL_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/mbobsConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/mbobsConfig.cmake ${PROJECT_BINARY_DIR}/mbobsConfigVersion.cmake
+  ${PROJECT_SOURCE_DIR}/plugins/cmake/mbobsPlugin.cmake DESTINATION ${MBOBS_CMAKE_INSTALL_DIR})

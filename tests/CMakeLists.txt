@@ -24,3 +24,10 @@ foreach(area_dir ${test_areas})
       PROPERTIES ENVIRONMENT "MBOBS_SOURCE_DIR=${PROJECT_SOURCE_DIR};MBOBS_BUILD_DIR=${PROJECT_BINARY_DIR}")
   endif()
 endforeach()
+
+# The out-of-tree example plugin builds against the installed package and runs.
+add_test(NAME "install: example plugin builds against the installed package"
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/example_plugin_test.sh
+          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties("install: example plugin builds against the installed package"
+  PROPERTIES TIMEOUT 600)

@@ -108,7 +108,7 @@ TEST_CASE("gyroscope equals the time derivative of the angle sensor along the mo
   }
 }
 
-TEST_CASE("angle sensor: absolute direction of first → second point, wrapped to (−π, π]") {
+TEST_CASE("angle sensor: absolute direction of first → second point, wrapped to the half-open interval from −π (excluded) to π") {
   const mbobs::models::FourBar model;
   const auto crank = make<s::Angle>(model, {{"attach", "crank"}});
   const auto rocker = make<s::Angle>(model, {{"attach", "rocker"}});

@@ -1,0 +1,130 @@
+// exampleKF: the smallest useful filter plugin. A linear Kalman filter on the DOFs with a
+// constant-velocity model, x = [z; ż], F = [I Δt·I; 0 I], white-acceleration plant noise
+// (Van Loan, PSD "acceleration_psd"); readings enter through the sensors linearised in the
+// independent coordinates; the dependent coordinates follow from the position and velocity
+// problems. It ignores the model's dynamics on purpose: it shows the plugin API, not a good
+// observer.
+#include <memory>
+
+#include <Eigen/Cholesky>
+#include <nlohmann/json.hpp>
+
+#include "mbobs/export_plugin.hpp"
+#include "mbobs/filter.hpp"
+#include "mbobs/json_reader.hpp"
+#include "mbobs/kinematic_derivatives.hpp"
+
+namespace {
+
+class LinearKf final : public mbobs::Filter {
+public:
+  std::string name() const override { return "exampleKF"; }
+
+  void initialize(const mbobs::FilterSetup& setup) override {
+    model_ = setup.model;
+    sensors_ = setup.sensors;
+    dt_ = setup.dt;
+    mbobs::JsonReader reader(setup.parameters, "filter 'exampleKF' parameters");
+    const double psd = reader.positiveNumber("acceleration_psd", 1.0);
+    const double initialVariance = reader.positiveNumber("initial_variance", 1e-2);
+    reader.finish();
+    resolved_ = {{"acceleration_psd", psd}, {"initial_variance", initialVariance}};
+    const int f = model_->dofCount(), n = model_->coordinateCount(), p = sensors_->dimension();
+    state_ = setup.initial;
+    kinematics_ = std::make_unique<mbobs::KinematicDerivatives>(*model_);
+    P_ = initialVariance * Eigen::MatrixXd::Identity(2 * f, 2 * f);
+    F_ = Eigen::MatrixXd::Identity(2 * f, 2 * f);
+    F_.topRightCorner(f, f).diagonal().setConstant(dt_);
+    Q_ = Eigen::MatrixXd::Zero(2 * f, 2 * f);
+    for (int i = 0; i < f; ++i) {
+      Q_(i, i) = psd * dt_ * dt_ * dt_ / 3.0;
+      Q_(i, f + i) = Q_(f + i, i) = psd * dt_ * dt_ / 2.0;
+      Q_(f + i, f + i) = psd * dt_;
+    }
+    variance_ = setup.measurementStd.array().square();
+    x_.resize(2 * f);
+    H_.resize(p, 2 * f);
+    hq_.resize(p, n);
+    hqp_.resize(p, n);
+    hqpp_.resize(p, n);
+    hzpp_.resize(p, f);
+    y_.resize(p);
+  }
+
+  void step(const mbobs::Measurement& measurement) override {
+    const auto& ind = model_->independentIndices();
+    const int f = model_->dofCount();
+    x_ << state_.q(ind), state_.qp(ind);
+    x_ = F_ * x_;
+    state_.t += dt_;
+    P_ = F_ * P_ * F_.transpose() + Q_;
+    moveTo(x_);
+    if (measurement.any()) {
+      sensors_->measure(state_.q, state_.qp, state_.qpp, y_);
+      sensors_->jacobians(state_.q, state_.qp, state_.qpp, hq_, hqp_, hqpp_);
+      kinematics_->compute(state_.q, state_.qp, state_.qpp);
+      kinematics_->independentJacobians(hq_, hqp_, hqpp_, H_.leftCols(f), H_.rightCols(f), hzpp_);
+      // Use only the channels that have a reading at this step (this example allocates).
+      std::vector<int> rows;
+      for (int c = 0; c < measurement.values.size(); ++c)
+        if (measurement.available[c]) rows.push_back(c);
+      const Eigen::MatrixXd H = H_(rows, Eigen::all);
+      const Eigen::VectorXd innovation = measurement.values(rows) - y_(rows);
+      Eigen::MatrixXd S = H * P_ * H.transpose();
+      S.diagonal() += variance_(rows);
+      const Eigen::MatrixXd gainT = S.llt().solve(H * P_);  // Kᵀ = S⁻¹ H P
+      x_ += gainT.transpose() * innovation;
+      P_ -= gainT.transpose() * H * P_;
+      P_ = 0.5 * (P_ + P_.transpose()).eval();
+      moveTo(x_);
+    }
+  }
+
+  const mbobs::State& estimate() const override { return state_; }
+  const Eigen::MatrixXd& covariance() const override { return P_; }
+  mbobs::CovarianceLayout layout() const override {
+    mbobs::CovarianceLayout l;
+    for (int i = 0; i < model_->dofCount(); ++i) {
+      l.position.push_back(i);
+      l.velocity.push_back(model_->dofCount() + i);
+      l.acceleration.push_back(-1);
+    }
+    return l;
+  }
+  nlohmann::json resolvedParameters() const override { return resolved_; }
+
+private:
+  // Put the DOFs at x and make the rest of the state consistent (no dynamics: q̈ has z̈ = 0).
+  void moveTo(const Eigen::VectorXd& x) {
+    const auto& ind = model_->independentIndices();
+    const int f = model_->dofCount();
+    state_.q(ind) = x.head(f);
+    auto& kinematics = kinematics_->kinematics();
+    kinematics.solvePosition(state_.q);
+    kinematics.solveVelocity(x.tail(f), state_.qp);
+    kinematics.solveAcceleration(state_.qp, Eigen::VectorXd::Zero(f), state_.qpp);
+  }
+
+  const mbobs::Model* model_ = nullptr;
+  const mbobs::SensorSet* sensors_ = nullptr;
+  double dt_ = 0.0;
+  nlohmann::json resolved_;
+  mbobs::State state_;
+  std::unique_ptr<mbobs::KinematicDerivatives> kinematics_;
+  Eigen::MatrixXd P_, F_, Q_, H_, hq_, hqp_, hqpp_, hzpp_;
+  Eigen::VectorXd variance_, x_, y_;
+};
+
+std::unique_ptr<mbobs::Filter> create() { return std::make_unique<LinearKf>(); }
+
+const mbobs::PluginDescriptor* describe() {
+  static const mbobs::PluginDescriptor descriptor{
+      mbobs::kPluginAbiVersion, mbobs::PluginKind::filter, "exampleKF", "1.0.0",
+      "Example out-of-tree plugin: linear constant-velocity KF on the DOFs", nullptr, nullptr,
+      &create};
+  return &descriptor;
+}
+
+}  // namespace
+
+MBOBS_EXPORT_PLUGIN(describe)
