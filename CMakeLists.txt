@@ -61,6 +61,7 @@ foreach(kind models sensors filters)
   endforeach()
 endforeach()
 
+add_subdirectory(runner)
 add_subdirectory(cli)
 
 if(MBOBS_BUILD_TESTS)

@@ -6,6 +6,7 @@
 /// (exit code 2), any other exception for a run that failed (exit code 1); see main.cpp.
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace CLI {
 class App;
@@ -29,5 +30,18 @@ Command addSimulateCommand(CLI::App& parent);
 Command addPluginsCommand(CLI::App& parent);
 /// `mbobs estimate MODEL --filter NAME --sensors SPEC...`: one filter on the reference protocol.
 Command addEstimateCommand(CLI::App& parent);
+/// `mbobs run FILE.json --out DIR`: a whole study from an experiment file (runner/).
+Command addRunCommand(CLI::App& parent);
+/// `mbobs validate FILE.json...`: checks experiment files without running them.
+Command addValidateCommand(CLI::App& parent);
+/// `mbobs merge DIR... --out DIR`: combines shard folders of `mbobs run --shard K/N`.
+Command addMergeCommand(CLI::App& parent);
+
+/// Exit code of a study stopped by SIGINT (128 + 2, as a shell reports it).
+inline constexpr int kExitInterrupted = 130;
+
+/// The command line as given (for manifests); set by main().
+void setCommandLine(int argc, char** argv);
+const std::vector<std::string>& commandLine();
 
 }  // namespace mbobs::cli

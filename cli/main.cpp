@@ -62,14 +62,16 @@ int run(int argc, char** argv) {
       "Exit codes:\n"
       "  0 success, 1 the run failed (numerical failure, a plugin error),\n"
       "  2 bad input or usage (unknown option, model or formulation, invalid value,\n"
-      "    unreadable or unwritable file)\n"
+      "    unreadable or unwritable file), 130 a study stopped by Ctrl-C (SIGINT)\n"
       "Run `mbobs <command> --help` for the options of a command.");
   app.failure_message([](const CLI::App* parser, const CLI::Error& e) {
     return "mbobs: error: " + oneLine(e.what()) + " (see `" + helpCommand(*parser) + "`)\n";
   });
 
+  setCommandLine(argc, argv);
   const std::vector<Command> commands{addSimulateCommand(app), addEstimateCommand(app),
-                                      addPluginsCommand(app)};
+                                      addRunCommand(app),      addValidateCommand(app),
+                                      addMergeCommand(app),    addPluginsCommand(app)};
   // Set after the subcommands exist so they do not inherit it: an unknown option of a
   // subcommand falls through to here and is reported below, as is an unknown command.
   app.allow_extras();

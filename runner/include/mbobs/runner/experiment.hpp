@@ -1,0 +1,106 @@
+#pragma once
+/// An experiment: one comparison study read from a JSON file (docs/experiment-format.md),
+/// parsed and checked as far as can be done without plugins. Every error is an InputError
+/// shaped "FILE: /json/path: expected ..., got ..." (unknown keys name the nearest valid key).
+/// What needs the plugins (names, bodies, parameters) is checked by validateObjects()
+/// (instantiate.hpp).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "mbobs/model_errors.hpp"
+
+namespace mbobs::runner {
+
+/// One sensor of a sensor set. `parameters` is what the sensor plugin gets: every key of the
+/// entry except "plugin" and "std_scale" (so "attach", "sigma", "period_s" and the plugin's own).
+struct SensorEntry {
+  std::string plugin;
+  nlohmann::json parameters = nlohmann::json::object();
+  /// κ: the filter assumes κ·σ. Empty = 1 for every channel; one value = every channel;
+  /// otherwise one value per channel of the sensor.
+  std::vector<double> stdScale;
+  std::string path;  ///< JSON path of the entry, e.g. "/sensor_sets/0/sensors/1"
+};
+
+struct SensorSetEntry {
+  std::string name;
+  std::string note;
+  std::vector<SensorEntry> sensors;
+  std::string path;
+};
+
+/// Filter parameters that replace (key by key) the filter's own on some sensor sets: a tuning
+/// that works where the reference tuning does not. `mbobs run --reference-tuning` ignores them.
+struct TuningOverride {
+  std::vector<std::string> sensorSets;
+  nlohmann::json parameters = nlohmann::json::object();
+  std::string note;
+  std::string path;
+};
+
+struct FilterEntry {
+  std::string name;    ///< label in the tables (unique), default the plugin name
+  std::string plugin;
+  nlohmann::json parameters = nlohmann::json::object();  ///< only what the user wrote
+  std::vector<std::string> sensorSets;  ///< the sets it runs on; empty = every set
+  std::vector<TuningOverride> overrides;
+  std::string note;
+  std::string path;
+
+  bool runsOn(const std::string& sensorSet) const;
+  /// The override for a sensor set, or nullptr.
+  const TuningOverride* overrideFor(const std::string& sensorSet) const;
+};
+
+struct ModelErrorEntry {
+  std::string name;  ///< label (unique), default the kinds joined by '+' (and the scale)
+  ModelErrors errors;
+  std::string path;
+};
+
+struct OutputOptions {
+  bool plots = true;        ///< PNG plots with gnuplot (per run of repetition 0, and per study)
+  bool historyCsv = false;  ///< runs/<run>.csv: truth, estimate, uncorrected, σ per step
+};
+
+struct Experiment {
+  std::string file;  ///< where it was read from (prefix of every message)
+  std::string name;
+  std::string note;
+  std::string modelPlugin;
+  nlohmann::json modelParameters = nlohmann::json::object();
+  std::vector<ModelErrorEntry> modelErrors;  ///< at least one
+  std::vector<SensorSetEntry> sensorSets;    ///< at least one
+  std::vector<FilterEntry> filters;          ///< at least one
+  double dt = 0.0;        ///< s
+  double duration = 0.0;  ///< s
+  int repetitions = 1;    ///< Monte Carlo repetitions (noise realisations)
+  std::uint64_t seed = 10;
+  int timingRepetitions = 5;
+  OutputOptions output;
+
+  /// Filter steps of every run: ceil(duration/dt) as the simulation takes them.
+  Eigen::Index steps() const;
+  int sensorSetIndex(const std::string& name) const;  ///< −1 if none
+  /// The resolved experiment (defaults filled in): a valid experiment file itself.
+  nlohmann::json toJson() const;
+};
+
+/// Parses and checks an experiment document; `file` prefixes the messages.
+Experiment parseExperiment(const nlohmann::json& document, const std::string& file);
+
+/// Reads a JSON file strictly (syntax errors with line and column, a key given twice in an
+/// object with its JSON path) and parses it as an experiment.
+Experiment readExperimentFile(const std::string& path);
+
+/// Reads a JSON file with the same strictness (used for shard folders too).
+nlohmann::json readStrictJsonFile(const std::string& path);
+
+/// Parses JSON text with the same strictness; `file` prefixes the messages.
+nlohmann::json parseStrictJson(const std::string& text, const std::string& file);
+
+}  // namespace mbobs::runner

@@ -1,0 +1,38 @@
+#pragma once
+/// PNG plots drawn by gnuplot (a separate program: gnuplot-nox on Debian). Plots are optional:
+/// without gnuplot the study runs and the report says that no plots were drawn.
+///
+///  - per run (repetition 0 of each cell): truth, uncorrected model and estimate of each DOF's
+///    position, velocity and acceleration over time, with the filter's ±2σ band (position and
+///    velocity), from the run's history CSV;
+///  - per study: accuracy (position RMSE) against cost (µs per step), one point per filter,
+///    one panel per sensor set (and model error).
+#include <string>
+#include <vector>
+
+#include "mbobs/runner/execution.hpp"
+#include "mbobs/runner/experiment.hpp"
+
+namespace mbobs::runner {
+
+/// The gnuplot program in PATH, or "" if there is none.
+std::string findGnuplot();
+
+/// A gnuplot script that draws `png` from the history CSV `csv` (see history.hpp).
+std::string runPlotScript(const std::string& csv, const std::string& png, const RunResult& run);
+
+/// The study plot: its data file (points per panel) and its script.
+struct StudyPlot {
+  std::string data;    ///< gnuplot data, one block per panel
+  std::string script;  ///< reads `dataFile`, writes `png`
+  int panels = 0;      ///< 0: nothing to draw (no run finished with a cost)
+};
+StudyPlot studyPlot(const Experiment& experiment, const std::vector<RunResult>& runs,
+                    const std::string& dataFile, const std::string& png);
+
+/// Runs `gnuplot script` for each script (in parallel, `jobs` at a time), in `folder`.
+/// Returns one message per failed script ("" for a success), in order.
+std::vector<std::string> renderPlots(const std::string& gnuplot, const std::vector<std::string>& scripts,
+                                     const std::string& folder, int jobs);
+
+}  // namespace mbobs::runner

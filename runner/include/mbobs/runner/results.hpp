@@ -1,0 +1,46 @@
+#pragma once
+/// results.json and results.csv. The keys of results.json are a contract (docs/experiment-format.md):
+///
+///   {"experiment": NAME, "complete": bool, "shard": null | {"index", "count"}, "grid_runs": N,
+///    "runs": [ {"index", "model", "sensor_set", "filter", "filter_plugin", "tuning",
+///               "model_error", "repetition", "seed", "dt", "steps",
+///               "rmse": {"position", "velocity", "acceleration",
+///                        "position_per_dof", "velocity_per_dof", "acceleration_per_dof", "dofs"},
+///               "uncorrected_rmse": {...the same...},
+///               "cost": {"us_per_step", "real_time_factor", "timing_repetitions", "concurrent"},
+///               "consistency": {"nees_mean", "nees_dimension", "nis_mean"},
+///               "health": {"updates", "skipped_non_finite", "not_positive_definite",
+///                          "non_converged_iterations", "gated"},
+///               "status": "ok" | "diverged" | "failed", "diverged_at_step", "message",
+///               "files": {"history", "plot"}} ] }
+///
+/// Figures that do not exist are null (the RMSE of a failed run, the cost of a run that
+/// diverged, nis_mean always: the Filter interface gives no innovation covariance).
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "mbobs/runner/execution.hpp"
+#include "mbobs/runner/grid.hpp"
+
+namespace mbobs::runner {
+
+/// What results.json holds besides the runs.
+struct ResultsHeader {
+  std::string experiment;
+  bool complete = true;
+  Shard shard;               ///< whole() for an unsharded (or merged) study
+  std::size_t gridRuns = 0;  ///< runs in the whole grid
+};
+
+nlohmann::json runToJson(const RunResult& run);
+/// Inverse of runToJson (for merge); throws InputError naming `where` if a key is missing.
+RunResult runFromJson(const nlohmann::json& run, const std::string& where);
+
+nlohmann::json resultsToJson(const ResultsHeader& header, const std::vector<RunResult>& runs);
+
+/// One row per run, the same figures (per-DOF columns named after the DOFs), RFC 4180 quoting.
+std::string resultsCsv(const std::vector<RunResult>& runs);
+
+}  // namespace mbobs::runner

@@ -1,0 +1,238 @@
+#include "mbobs/runner/execution.hpp"
+
+#include <chrono>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "mbobs/error.hpp"
+#include "mbobs/runner/instantiate.hpp"
+
+namespace mbobs::runner {
+namespace {
+
+/// The ground truth of each model error, simulated by the first run that needs it.
+class GroundTruthCache {
+public:
+  GroundTruthCache(const StudyFactory& factory, std::size_t modelErrors)
+      : factory_(factory), entries_(std::make_unique<Entry[]>(modelErrors)) {}
+
+  const GroundTruth& get(int modelError) {
+    Entry& entry = entries_[static_cast<std::size_t>(modelError)];
+    std::call_once(entry.once, [&] {
+      try {
+        const auto truth = factory_.truthModel();
+        const auto bad = factory_.filterModel(*truth, modelError);
+        const auto& e = factory_.experiment();
+        entry.value = simulateGroundTruth(*truth, *bad, e.duration, e.dt);
+      } catch (...) {
+        entry.error = std::current_exception();
+      }
+    });
+    if (entry.error) std::rethrow_exception(entry.error);
+    return entry.value;
+  }
+
+private:
+  struct Entry {
+    std::once_flag once;
+    GroundTruth value;
+    std::exception_ptr error;
+  };
+  const StudyFactory& factory_;
+  std::unique_ptr<Entry[]> entries_;
+};
+
+DofFigures figures(const DofErrors& e) {
+  DofFigures out;
+  out.position = e.meanPosition();
+  out.velocity = e.meanVelocity();
+  out.acceleration = e.meanAcceleration();
+  out.positionPerDof.assign(e.position.data(), e.position.data() + e.position.size());
+  out.velocityPerDof.assign(e.velocity.data(), e.velocity.data() + e.velocity.size());
+  out.accelerationPerDof.assign(e.acceleration.data(), e.acceleration.data() + e.acceleration.size());
+  return out;
+}
+
+RunResult labelled(const Experiment& e, const StudyFactory& factory, const RunSpec& spec) {
+  RunResult r;
+  r.spec = spec;
+  const auto& filter = e.filters[static_cast<std::size_t>(spec.filter)];
+  r.model = e.modelPlugin;
+  r.sensorSet = e.sensorSets[static_cast<std::size_t>(spec.sensorSet)].name;
+  r.filter = filter.name;
+  r.filterPlugin = filter.plugin;
+  r.modelError = e.modelErrors[static_cast<std::size_t>(spec.modelError)].name;
+  r.tuned = factory.tuned(spec.filter, spec.sensorSet);
+  r.dt = e.dt;
+  r.steps = static_cast<long long>(e.steps());
+  return r;
+}
+
+/// One execution of the protocol for `spec`, with fresh objects.
+EstimationResult execute(const StudyFactory& factory, GroundTruthCache& cache, const RunSpec& spec,
+                         int timingRepetitions, bool keepHistory, const GroundTruth** truthOut,
+                         RunResult* labels) {
+  const auto& e = factory.experiment();
+  const GroundTruth& groundTruth = cache.get(spec.modelError);
+  if (truthOut != nullptr) *truthOut = &groundTruth;
+  const auto truth = factory.truthModel();
+  const auto truthSensors = factory.sensors(*truth, spec.sensorSet);
+  const auto measurements = synthesizeMeasurements(truthSensors, groundTruth, spec.seed);
+  const auto bad = factory.filterModel(*truth, spec.modelError);
+  const auto filterSensors = factory.sensors(*bad, spec.sensorSet);
+  const Eigen::VectorXd kappa = factory.stdScale(filterSensors, spec.sensorSet);
+  const auto setup = makeFilterSetup(*bad, filterSensors, kappa, e.dt,
+                                     factory.filterParameters(spec.filter, spec.sensorSet));
+  if (labels != nullptr) {
+    const auto names = bad->coordinateNames();
+    labels->dofNames.clear();
+    labels->dofIndices = bad->independentIndices();
+    for (const int c : labels->dofIndices) labels->dofNames.push_back(names[static_cast<std::size_t>(c)]);
+  }
+  EstimationOptions options;
+  options.timingRepetitions = timingRepetitions;
+  options.keepHistory = keepHistory;
+  return runEstimation([&] { return factory.filter(spec.filter); }, setup, groundTruth, measurements,
+                       options);
+}
+
+void parallelFor(std::size_t count, int jobs, const std::atomic<bool>* cancel,
+                 const std::function<void(std::size_t)>& body) {
+  std::atomic<std::size_t> next{0};
+  const auto worker = [&] {
+    for (;;) {
+      if (cancel != nullptr && cancel->load()) return;
+      const std::size_t i = next.fetch_add(1);
+      if (i >= count) return;
+      body(i);
+    }
+  };
+  const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(std::max(1, jobs)), count);
+  if (threads <= 1) {
+    worker();
+    return;
+  }
+  std::vector<std::thread> pool;
+  pool.reserve(threads);
+  for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (auto& thread : pool) thread.join();
+}
+
+bool sameFigures(const DofFigures& a, const DofFigures& b) {
+  return a.positionPerDof == b.positionPerDof && a.velocityPerDof == b.velocityPerDof &&
+         a.accelerationPerDof == b.accelerationPerDof;
+}
+
+}  // namespace
+
+const char* toString(RunStatus status) {
+  switch (status) {
+    case RunStatus::ok: return "ok";
+    case RunStatus::diverged: return "diverged";
+    case RunStatus::failed: return "failed";
+  }
+  return "failed";
+}
+
+RunStatus parseRunStatus(const std::string& text) {
+  if (text == "ok") return RunStatus::ok;
+  if (text == "diverged") return RunStatus::diverged;
+  if (text == "failed") return RunStatus::failed;
+  throw InputError("unknown run status '" + text + "' (expected ok, diverged or failed)");
+}
+
+StudyResult runStudy(const Experiment& e, const std::vector<RunSpec>& specs, const StudyOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const StudyFactory factory(e, options.referenceTuning);
+  GroundTruthCache cache(factory, e.modelErrors.size());
+  StudyResult study;
+  study.jobs = std::max(1, options.jobs);
+  const bool timedInline = study.jobs == 1 || options.parallelTiming;
+  const bool concurrent = options.parallelTiming && study.jobs > 1 && specs.size() > 1;
+  study.timingMode = concurrent ? "parallel" : "sequential";
+  study.runs.reserve(specs.size());
+  for (const auto& spec : specs) study.runs.push_back(labelled(e, factory, spec));
+
+  std::mutex progressMutex;
+  std::size_t finished = 0;
+  const auto report = [&](const std::string& pass, std::size_t total, const RunResult& r) {
+    std::lock_guard lock(progressMutex);
+    ++finished;
+    if (options.progress) options.progress(pass, finished, total, r);
+  };
+
+  // Pass 1: accuracy (and cost, when timed inline).
+  parallelFor(specs.size(), study.jobs, options.cancel, [&](std::size_t i) {
+    RunResult& r = study.runs[i];
+    const bool history = options.wantsHistory && options.wantsHistory(r.spec);
+    try {
+      const GroundTruth* groundTruth = nullptr;
+      const auto result = execute(factory, cache, r.spec, timedInline ? e.timingRepetitions : 1, history,
+                                  &groundTruth, &r);
+      r.rmse = figures(result.filter);
+      r.uncorrectedRmse = figures(result.uncorrected);
+      r.neesMean = result.neesMean;
+      r.neesDimension = result.neesDimension;
+      r.health = result.health;
+      if (result.diverged) {
+        r.status = RunStatus::diverged;
+        r.divergedAtStep = static_cast<long long>(result.divergedAtStep);
+        r.message = result.message;
+      } else if (timedInline) {
+        r.usPerStep = result.microsecondsPerStep;
+        r.realTimeFactor = result.realTimeFactor;
+        r.timingRepetitions = e.timingRepetitions;
+        r.timedConcurrently = concurrent;
+      }
+      if (history && options.onHistory) options.onHistory(r, *groundTruth, result);
+    } catch (const std::exception& error) {
+      r.status = RunStatus::failed;
+      r.message = error.what();
+      r.rmse.reset();
+      r.uncorrectedRmse.reset();
+      r.neesMean.reset();
+    } catch (...) {
+      r.status = RunStatus::failed;
+      r.message = "an exception that is not a std::exception";
+    }
+    r.done = true;
+    report(timedInline ? "run" : "accuracy", specs.size(), r);
+  });
+
+  // Pass 2: cost, one run at a time, nothing else running.
+  if (!timedInline) {
+    std::vector<std::size_t> toTime;
+    for (std::size_t i = 0; i < study.runs.size(); ++i)
+      if (study.runs[i].done && study.runs[i].status == RunStatus::ok) toTime.push_back(i);
+    finished = 0;
+    for (const std::size_t i : toTime) {
+      if (options.cancel != nullptr && options.cancel->load()) break;
+      RunResult& r = study.runs[i];
+      try {
+        const auto result = execute(factory, cache, r.spec, e.timingRepetitions, false, nullptr, nullptr);
+        r.usPerStep = result.microsecondsPerStep;
+        r.realTimeFactor = result.realTimeFactor;
+        r.timingRepetitions = e.timingRepetitions;
+        if (result.diverged || !sameFigures(figures(result.filter), *r.rmse))
+          r.message = "warning: the timing pass gave other figures than the accuracy pass (not deterministic)";
+      } catch (const std::exception& error) {
+        r.message = std::string("warning: the timing pass failed: ") + error.what();
+      }
+      report("timing", toTime.size(), r);
+    }
+  }
+
+  for (auto& r : study.runs) {
+    if (!r.done) study.complete = false;
+    else if (r.status == RunStatus::ok && !r.usPerStep) {
+      study.complete = false;
+      if (r.message.empty()) r.message = "not timed: the study was interrupted";
+    }
+  }
+  study.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return study;
+}
+
+}  // namespace mbobs::runner

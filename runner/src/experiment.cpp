@@ -1,0 +1,503 @@
+#include "mbobs/runner/experiment.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "json_path.hpp"
+#include "mbobs/error.hpp"
+#include "mbobs/json_reader.hpp"
+
+namespace mbobs::runner {
+namespace {
+
+using nlohmann::json;
+
+constexpr double kMaxSteps = 1e7;
+constexpr int kMaxRepetitions = 1000000;
+constexpr int kMaxTimingRepetitions = 1000;
+
+const json* find(const json& object, const char* key) {
+  const auto it = object.find(key);
+  return it == object.end() ? nullptr : &*it;
+}
+
+const json& require(const json& object, const Where& where, const char* key,
+                    const std::string& expected) {
+  const json* value = find(object, key);
+  if (value == nullptr) where.child(key).fail("missing required key (expected " + expected + ")");
+  return *value;
+}
+
+std::string readString(const json& value, const Where& where, bool allowEmpty = false) {
+  if (!value.is_string()) where.fail("expected a string, got " + describe(value));
+  std::string text = value.get<std::string>();
+  if (!allowEmpty && text.empty()) where.fail("expected a non-empty string, got \"\"");
+  return text;
+}
+
+std::string optionalString(const json& object, const Where& where, const char* key,
+                           const std::string& fallback = "") {
+  const json* value = find(object, key);
+  return value == nullptr ? fallback : readString(*value, where.child(key), true);
+}
+
+double readNumber(const json& value, const Where& where, const std::string& expected) {
+  if (!value.is_number()) where.fail("expected " + expected + ", got " + describe(value));
+  const double x = value.get<double>();
+  if (!std::isfinite(x)) where.fail("expected " + expected + ", got " + describe(value));
+  return x;
+}
+
+long long readInteger(const json& value, const Where& where, long long low, long long high,
+                      const std::string& expected) {
+  if (!value.is_number_integer() || (value.is_number_unsigned() &&
+                                     value.get<std::uint64_t>() >
+                                         static_cast<std::uint64_t>(std::numeric_limits<long long>::max())))
+    where.fail("expected " + expected + ", got " + describe(value));
+  const long long x = value.get<long long>();
+  if (x < low || x > high) where.fail("expected " + expected + ", got " + describe(value));
+  return x;
+}
+
+bool optionalBoolean(const json& object, const Where& where, const char* key, bool fallback) {
+  const json* value = find(object, key);
+  if (value == nullptr) return fallback;
+  if (!value->is_boolean()) where.child(key).fail("expected true or false, got " + describe(*value));
+  return value->get<bool>();
+}
+
+const json& requireObject(const json& value, const Where& where, const std::string& what) {
+  if (!value.is_object()) where.fail("expected " + what + ", got " + describe(value));
+  return value;
+}
+
+const json& requireArray(const json& value, const Where& where, const std::string& what,
+                         bool nonEmpty) {
+  if (!value.is_array()) where.fail("expected " + what + ", got " + describe(value));
+  if (nonEmpty && value.empty()) where.fail("expected " + what + ", got an empty array");
+  return value;
+}
+
+/// Names of sensor sets, each one known (nearest suggested otherwise), none twice.
+std::vector<std::string> readSetNames(const json& value, const Where& where,
+                                      const std::vector<std::string>& known) {
+  requireArray(value, where, "a non-empty array of sensor-set names", true);
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const Where at = where.child(i);
+    const std::string name = readString(value[i], at);
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      const std::string nearest = JsonReader::nearest(name, known);
+      at.fail("expected the name of a sensor set (" + list + "), got \"" + name + "\"" +
+              (nearest.empty() ? "" : "; did you mean '" + nearest + "'?"));
+    }
+    if (std::find(out.begin(), out.end(), name) != out.end())
+      at.fail("sensor set \"" + name + "\" listed twice");
+    out.push_back(name);
+  }
+  return out;
+}
+
+ModelErrorEntry readModelError(const json& value, const Where& where) {
+  requireObject(value, where, "an object {\"kinds\": [...], \"scale\": ...}");
+  checkKeys(value, where, {"name", "kinds", "scale", "note"});
+  ModelErrorEntry entry;
+  entry.path = where.path;
+  const json& kinds = require(value, where, "kinds", "an array of model-error names");
+  const Where kindsAt = where.child("kinds");
+  requireArray(kinds, kindsAt, "an array of model-error names ([] for none)", false);
+  const auto names = ModelErrors::names();
+  for (std::size_t i = 0; i < kinds.size(); ++i) {
+    const Where at = kindsAt.child(i);
+    const std::string name = readString(kinds[i], at);
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      const std::string nearest = JsonReader::nearest(name, names);
+      at.fail("expected a model error (" + list + "), got \"" + name + "\"" +
+              (nearest.empty() ? "" : "; did you mean '" + nearest + "'?"));
+    }
+    const auto kind = ModelErrors::parse(name);
+    if (entry.errors.has(kind)) at.fail("model error \"" + name + "\" listed twice");
+    entry.errors.kinds.push_back(kind);
+  }
+  if (const json* scale = find(value, "scale"))
+    entry.errors.scale = readNumber(*scale, where.child("scale"), "a finite number");
+  std::string fallback;
+  for (const auto kind : entry.errors.kinds) {
+    if (!fallback.empty()) fallback += '+';
+    fallback += ModelErrors::name(kind);
+  }
+  if (fallback.empty()) fallback = "none";
+  if (entry.errors.scale != 1.0 && !entry.errors.kinds.empty()) {
+    std::ostringstream s;
+    s << fallback << " x" << entry.errors.scale;
+    fallback = s.str();
+  }
+  if (find(value, "name") != nullptr) entry.name = readString(value["name"], where.child("name"));
+  else entry.name = fallback;
+  return entry;
+}
+
+std::vector<double> readStdScale(const json& value, const Where& where) {
+  const std::string expected = "a positive number or an array of positive numbers (one per channel)";
+  std::vector<double> out;
+  if (value.is_array()) {
+    if (value.empty()) where.fail("expected " + expected + ", got an empty array");
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      const double x = readNumber(value[i], where.child(i), "a positive number");
+      if (!(x > 0.0)) where.child(i).fail("expected a positive number, got " + describe(value[i]));
+      out.push_back(x);
+    }
+    return out;
+  }
+  const double x = readNumber(value, where, expected);
+  if (!(x > 0.0)) where.fail("expected " + expected + ", got " + describe(value));
+  out.push_back(x);
+  return out;
+}
+
+SensorEntry readSensor(const json& value, const Where& where, double dt) {
+  requireObject(value, where,
+                "a sensor object {\"plugin\": ..., \"attach\": ..., \"sigma\": ..., ...}");
+  SensorEntry entry;
+  entry.path = where.path;
+  entry.plugin = readString(require(value, where, "plugin", "the sensor plugin's name, e.g. \"gyroscope\""),
+                            where.child("plugin"));
+  readString(require(value, where, "attach", "the name of a body or coordinate of the model"),
+             where.child("attach"));
+  if (const json* sigma = find(value, "sigma")) {
+    const double s = readNumber(*sigma, where.child("sigma"), "a non-negative number");
+    if (!(s >= 0.0)) where.child("sigma").fail("expected a non-negative number, got " + describe(*sigma));
+  }
+  if (const json* period = find(value, "period_s")) {
+    const Where at = where.child("period_s");
+    const double p = readNumber(*period, at, "a non-negative number of seconds");
+    if (!(p >= 0.0)) at.fail("expected a non-negative number of seconds, got " + describe(*period));
+    if (p > 0.0) {
+      const double ratio = p / dt;
+      const double k = std::round(ratio);
+      if (k < 1.0 || std::abs(ratio - k) > 1e-9 * std::max(1.0, ratio))
+        at.fail("expected a multiple of dt = " + json(dt).dump() +
+                " s (or 0 for every step), got " + describe(*period));
+    }
+  }
+  if (const json* scale = find(value, "std_scale")) entry.stdScale = readStdScale(*scale, where.child("std_scale"));
+  for (const auto& item : value.items())
+    if (item.key() != "plugin" && item.key() != "std_scale") entry.parameters[item.key()] = item.value();
+  return entry;
+}
+
+SensorSetEntry readSensorSet(const json& value, const Where& where, double dt) {
+  requireObject(value, where, "a sensor set {\"name\": ..., \"sensors\": [...]}");
+  checkKeys(value, where, {"name", "sensors", "note"});
+  SensorSetEntry entry;
+  entry.path = where.path;
+  entry.name = readString(require(value, where, "name", "a name for the tables"), where.child("name"));
+  entry.note = optionalString(value, where, "note");
+  const Where sensorsAt = where.child("sensors");
+  const json& sensors = require(value, where, "sensors", "a non-empty array of sensors");
+  requireArray(sensors, sensorsAt, "a non-empty array of sensors", true);
+  for (std::size_t i = 0; i < sensors.size(); ++i)
+    entry.sensors.push_back(readSensor(sensors[i], sensorsAt.child(i), dt));
+  return entry;
+}
+
+FilterEntry readFilter(const json& value, const Where& where, const std::vector<std::string>& sets) {
+  requireObject(value, where, "a filter {\"plugin\": ..., \"parameters\": {...}}");
+  checkKeys(value, where, {"name", "plugin", "parameters", "sensor_sets", "overrides", "note"});
+  FilterEntry entry;
+  entry.path = where.path;
+  entry.plugin = readString(require(value, where, "plugin", "the filter plugin's name, e.g. \"UKF\""),
+                            where.child("plugin"));
+  entry.name = find(value, "name") ? readString(value["name"], where.child("name")) : entry.plugin;
+  entry.note = optionalString(value, where, "note");
+  if (const json* parameters = find(value, "parameters"))
+    entry.parameters = requireObject(*parameters, where.child("parameters"),
+                                     "an object of filter parameters");
+  if (const json* only = find(value, "sensor_sets"))
+    entry.sensorSets = readSetNames(*only, where.child("sensor_sets"), sets);
+  if (const json* overrides = find(value, "overrides")) {
+    const Where at = where.child("overrides");
+    requireArray(*overrides, at, "an array of overrides", false);
+    std::set<std::string> covered;
+    for (std::size_t i = 0; i < overrides->size(); ++i) {
+      const Where o = at.child(i);
+      const json& item = (*overrides)[i];
+      requireObject(item, o, "an override {\"sensor_sets\": [...], \"parameters\": {...}, \"note\": ...}");
+      checkKeys(item, o, {"sensor_sets", "parameters", "note"});
+      TuningOverride override;
+      override.path = o.path;
+      override.sensorSets = readSetNames(require(item, o, "sensor_sets", "an array of sensor-set names"),
+                                         o.child("sensor_sets"), sets);
+      for (std::size_t k = 0; k < override.sensorSets.size(); ++k) {
+        const auto& name = override.sensorSets[k];
+        if (!covered.insert(name).second)
+          o.child("sensor_sets").child(k).fail("sensor set \"" + name +
+                                               "\" already has an override in this filter");
+        if (!entry.runsOn(name))
+          o.child("sensor_sets").child(k).fail("the filter does not run on sensor set \"" + name +
+                                               "\" (see its \"sensor_sets\")");
+      }
+      override.parameters = requireObject(require(item, o, "parameters", "an object of filter parameters"),
+                                          o.child("parameters"), "an object of filter parameters");
+      override.note = optionalString(item, o, "note");
+      entry.overrides.push_back(std::move(override));
+    }
+  }
+  return entry;
+}
+
+}  // namespace
+
+bool FilterEntry::runsOn(const std::string& sensorSet) const {
+  return sensorSets.empty() ||
+         std::find(sensorSets.begin(), sensorSets.end(), sensorSet) != sensorSets.end();
+}
+
+const TuningOverride* FilterEntry::overrideFor(const std::string& sensorSet) const {
+  for (const auto& o : overrides)
+    if (std::find(o.sensorSets.begin(), o.sensorSets.end(), sensorSet) != o.sensorSets.end()) return &o;
+  return nullptr;
+}
+
+Eigen::Index Experiment::steps() const {
+  return static_cast<Eigen::Index>(std::ceil(duration / dt - 1e-9));
+}
+
+int Experiment::sensorSetIndex(const std::string& setName) const {
+  for (std::size_t i = 0; i < sensorSets.size(); ++i)
+    if (sensorSets[i].name == setName) return static_cast<int>(i);
+  return -1;
+}
+
+Experiment parseExperiment(const json& document, const std::string& file) {
+  const Where root{file, ""};
+  if (!document.is_object())
+    throw InputError(file + ": expected a JSON object at the top level, got " + describe(document));
+  checkKeys(document, root,
+            {"name", "note", "model", "model_errors", "sensor_sets", "filters", "dt", "duration",
+             "repetitions", "seed", "timing_repetitions", "output"});
+  Experiment e;
+  e.file = file;
+  e.name = readString(require(document, root, "name", "the study's name"), root.child("name"));
+  e.note = optionalString(document, root, "note");
+
+  const Where modelAt = root.child("model");
+  const json& model = require(document, root, "model", "{\"plugin\": ..., \"parameters\": {...}}");
+  requireObject(model, modelAt, "{\"plugin\": ..., \"parameters\": {...}}");
+  checkKeys(model, modelAt, {"plugin", "parameters"});
+  e.modelPlugin = readString(require(model, modelAt, "plugin", "the model plugin's name, e.g. \"fourbar\""),
+                             modelAt.child("plugin"));
+  if (const json* parameters = find(model, "parameters"))
+    e.modelParameters = requireObject(*parameters, modelAt.child("parameters"), "an object of model parameters");
+
+  const Where dtAt = root.child("dt");
+  const json& dt = require(document, root, "dt", "the filter step in seconds");
+  e.dt = readNumber(dt, dtAt, "a positive number of seconds");
+  if (!(e.dt > 0.0)) dtAt.fail("expected a positive number of seconds, got " + describe(dt));
+  const Where durationAt = root.child("duration");
+  const json& duration = require(document, root, "duration", "the simulated time in seconds");
+  e.duration = readNumber(duration, durationAt, "a positive number of seconds");
+  if (!(e.duration > 0.0)) durationAt.fail("expected a positive number of seconds, got " + describe(duration));
+  if (e.duration < e.dt * (1.0 - 1e-9))
+    durationAt.fail("expected at least dt = " + dt.dump() + " s (one filter step), got " + describe(duration));
+  if (e.duration / e.dt > kMaxSteps)
+    durationAt.fail("expected at most 1e7 steps of dt, got " + describe(duration) + " / " + dt.dump());
+
+  if (const json* reps = find(document, "repetitions"))
+    e.repetitions = static_cast<int>(readInteger(*reps, root.child("repetitions"), 1, kMaxRepetitions,
+                                                 "an integer from 1 to 1000000"));
+  if (const json* timing = find(document, "timing_repetitions"))
+    e.timingRepetitions = static_cast<int>(readInteger(*timing, root.child("timing_repetitions"), 1,
+                                                       kMaxTimingRepetitions, "an integer from 1 to 1000"));
+  if (const json* seed = find(document, "seed")) {
+    if (!seed->is_number_unsigned() && !(seed->is_number_integer() && seed->get<long long>() >= 0))
+      root.child("seed").fail("expected a non-negative integer (below 2^64), got " + describe(*seed));
+    e.seed = seed->get<std::uint64_t>();
+  }
+
+  if (const json* errors = find(document, "model_errors")) {
+    const Where at = root.child("model_errors");
+    if (errors->is_array()) {
+      requireArray(*errors, at, "a model-error object or a non-empty array of them", true);
+      for (std::size_t i = 0; i < errors->size(); ++i) e.modelErrors.push_back(readModelError((*errors)[i], at.child(i)));
+    } else {
+      e.modelErrors.push_back(readModelError(*errors, at));
+    }
+    std::set<std::string> names;
+    for (const auto& m : e.modelErrors)
+      if (!names.insert(m.name).second)
+        Where{file, m.path}.fail("two model-error entries are called \"" + m.name +
+                                 "\"; give them different \"name\"s");
+  } else {
+    ModelErrorEntry demo;  // the reference demo's errors (spec §5.1, §7.1)
+    demo.errors.kinds = {ModelErrors::Kind::gravity, ModelErrors::Kind::initialPosition};
+    demo.name = "gravity+initial_position";
+    demo.path = "/model_errors";
+    e.modelErrors.push_back(demo);
+  }
+
+  const Where setsAt = root.child("sensor_sets");
+  const json& sets = require(document, root, "sensor_sets", "a non-empty array of sensor sets");
+  requireArray(sets, setsAt, "a non-empty array of sensor sets", true);
+  std::vector<std::string> setNames;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    e.sensorSets.push_back(readSensorSet(sets[i], setsAt.child(i), e.dt));
+    const auto& name = e.sensorSets.back().name;
+    if (std::find(setNames.begin(), setNames.end(), name) != setNames.end())
+      setsAt.child(i).child("name").fail("expected a name no other sensor set has, got \"" + name + "\"");
+    setNames.push_back(name);
+  }
+
+  const Where filtersAt = root.child("filters");
+  const json& filters = require(document, root, "filters", "a non-empty array of filters");
+  requireArray(filters, filtersAt, "a non-empty array of filters", true);
+  std::set<std::string> filterNames;
+  for (std::size_t i = 0; i < filters.size(); ++i) {
+    e.filters.push_back(readFilter(filters[i], filtersAt.child(i), setNames));
+    if (!filterNames.insert(e.filters.back().name).second)
+      filtersAt.child(i).fail("expected a filter \"name\" no other filter has, got \"" +
+                              e.filters.back().name + "\" (give each entry of the same plugin its own \"name\")");
+  }
+
+  if (const json* output = find(document, "output")) {
+    const Where at = root.child("output");
+    requireObject(*output, at, "an object {\"plots\": ..., \"history_csv\": ...}");
+    checkKeys(*output, at, {"plots", "history_csv"});
+    e.output.plots = optionalBoolean(*output, at, "plots", e.output.plots);
+    e.output.historyCsv = optionalBoolean(*output, at, "history_csv", e.output.historyCsv);
+  }
+  return e;
+}
+
+json Experiment::toJson() const {
+  json out = json::object();
+  out["name"] = name;
+  if (!note.empty()) out["note"] = note;
+  out["model"] = {{"plugin", modelPlugin}, {"parameters", modelParameters}};
+  json errors = json::array();
+  for (const auto& m : modelErrors) {
+    json kinds = json::array();
+    for (const auto kind : m.errors.kinds) kinds.push_back(ModelErrors::name(kind));
+    errors.push_back({{"name", m.name}, {"kinds", kinds}, {"scale", m.errors.scale}});
+  }
+  out["model_errors"] = errors;
+  json sets = json::array();
+  for (const auto& s : sensorSets) {
+    json sensors = json::array();
+    for (const auto& sensor : s.sensors) {
+      json item = sensor.parameters;
+      item["plugin"] = sensor.plugin;
+      if (sensor.stdScale.size() == 1) item["std_scale"] = sensor.stdScale[0];
+      else if (!sensor.stdScale.empty()) item["std_scale"] = sensor.stdScale;
+      sensors.push_back(item);
+    }
+    json set = {{"name", s.name}, {"sensors", sensors}};
+    if (!s.note.empty()) set["note"] = s.note;
+    sets.push_back(set);
+  }
+  out["sensor_sets"] = sets;
+  json filterList = json::array();
+  for (const auto& f : filters) {
+    json item = {{"name", f.name}, {"plugin", f.plugin}, {"parameters", f.parameters}};
+    if (!f.sensorSets.empty()) item["sensor_sets"] = f.sensorSets;
+    if (!f.overrides.empty()) {
+      json overrides = json::array();
+      for (const auto& o : f.overrides) {
+        json entry = {{"sensor_sets", o.sensorSets}, {"parameters", o.parameters}};
+        if (!o.note.empty()) entry["note"] = o.note;
+        overrides.push_back(entry);
+      }
+      item["overrides"] = overrides;
+    }
+    if (!f.note.empty()) item["note"] = f.note;
+    filterList.push_back(item);
+  }
+  out["filters"] = filterList;
+  out["dt"] = dt;
+  out["duration"] = duration;
+  out["repetitions"] = repetitions;
+  out["seed"] = seed;
+  out["timing_repetitions"] = timingRepetitions;
+  out["output"] = {{"plots", output.plots}, {"history_csv", output.historyCsv}};
+  return out;
+}
+
+json parseStrictJson(const std::string& text, const std::string& file) {
+  // Track the path while parsing, to reject a key given twice in one object (nlohmann would
+  // silently keep the last).
+  struct Frame {
+    bool array = false;
+    std::size_t index = 0;
+    std::set<std::string> keys;
+    std::string key;
+  };
+  std::vector<Frame> stack;
+  std::string duplicate;
+  const auto pathOf = [&](std::size_t frames) {
+    std::string path;
+    for (std::size_t i = 0; i < frames; ++i)
+      path += "/" + (stack[i].array ? std::to_string(stack[i].index) : escapePointer(stack[i].key));
+    return path;
+  };
+  const auto elementDone = [&] {
+    if (!stack.empty() && stack.back().array) ++stack.back().index;
+  };
+  const json::parser_callback_t callback = [&](int, json::parse_event_t event, json& parsed) {
+    if (!duplicate.empty()) return true;
+    switch (event) {
+      case json::parse_event_t::object_start: stack.push_back(Frame{}); break;
+      case json::parse_event_t::array_start: stack.push_back(Frame{true, 0, {}, {}}); break;
+      case json::parse_event_t::key: {
+        auto& top = stack.back();
+        top.key = parsed.get<std::string>();
+        if (!top.keys.insert(top.key).second) duplicate = pathOf(stack.size());
+        break;
+      }
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        stack.pop_back();
+        elementDone();
+        break;
+      case json::parse_event_t::value: elementDone(); break;
+    }
+    return true;
+  };
+  json document;
+  try {
+    document = json::parse(text, callback);
+  } catch (const json::parse_error& e) {
+    // "[json.exception.parse_error.101] parse error at line L, column C: ..."
+    std::string what = e.what();
+    const auto start = what.find("] ");
+    if (start != std::string::npos) what = what.substr(start + 2);
+    throw InputError(file + ": not valid JSON: " + what);
+  }
+  if (!duplicate.empty())
+    throw InputError(file + ": " + duplicate + ": key given twice in the same object (JSON keeps only one; remove the other)");
+  return document;
+}
+
+json readStrictJsonFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read: " + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": cannot read: " + std::strerror(errno));
+  return parseStrictJson(text.str(), path);
+}
+
+Experiment readExperimentFile(const std::string& path) {
+  return parseExperiment(readStrictJsonFile(path), path);
+}
+
+}  // namespace mbobs::runner

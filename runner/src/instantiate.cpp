@@ -1,0 +1,206 @@
+#include "mbobs/runner/instantiate.hpp"
+
+#include <set>
+
+#include "json_path.hpp"
+#include "mbobs/runner/grid.hpp"
+#include "mbobs/error.hpp"
+#include "mbobs/estimation.hpp"
+#include "mbobs/json_reader.hpp"
+#include "mbobs/kinematics.hpp"
+#include "mbobs/registry.hpp"
+#include "mbobs/simulation.hpp"
+
+namespace mbobs::runner {
+namespace {
+
+/// Runs f; an mbobs error it throws gets "FILE: PATH: " (and `context`) in front, same type.
+template <class F>
+auto located(const Where& where, const std::string& context, F&& f) {
+  const std::string prefix = where.text() + ": " + (context.empty() ? "" : context + ": ");
+  try {
+    return f();
+  } catch (const InputError& e) {
+    throw InputError(prefix + e.what());
+  } catch (const NumericalError& e) {
+    throw NumericalError(prefix + e.what());
+  } catch (const PluginError& e) {
+    throw PluginError(prefix + e.what());
+  }
+}
+
+const char* kindWord(PluginKind kind) {
+  switch (kind) {
+    case PluginKind::model: return "model";
+    case PluginKind::sensor: return "sensor";
+    case PluginKind::filter: return "filter";
+  }
+  return "plugin";
+}
+
+}  // namespace
+
+StudyFactory::StudyFactory(const Experiment& experiment, bool referenceTuning)
+    : experiment_(experiment), referenceTuning_(referenceTuning) {}
+
+void StudyFactory::requirePlugin(PluginKind kind, const std::string& name,
+                                 const std::string& path) const {
+  std::vector<std::string> names;
+  for (const auto& plugin : PluginRegistry::instance().plugins())
+    if (plugin.kind == kind) {
+      if (plugin.name == name) return;
+      names.push_back(plugin.name);
+    }
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  const std::string nearest = JsonReader::nearest(name, names);
+  std::string folders;
+  for (const auto& folder : PluginRegistry::instance().searchPaths())
+    folders += (folders.empty() ? "" : ", ") + folder;
+  Where{experiment_.file, path}.fail(
+      std::string("expected the name of a ") + kindWord(kind) + " plugin (" +
+      (list.empty() ? "none found" : list) + "), got \"" + name + "\"" +
+      (nearest.empty() ? "" : "; did you mean '" + nearest + "'?") + " (searched: " + folders + ")");
+}
+
+std::unique_ptr<Model> StudyFactory::truthModel() const {
+  const Where at{experiment_.file, "/model"};
+  return located(at, "", [&] {
+    return PluginRegistry::instance().createModel(experiment_.modelPlugin, experiment_.modelParameters);
+  });
+}
+
+std::unique_ptr<Model> StudyFactory::filterModel(const Model& truth, int modelError) const {
+  const auto& entry = experiment_.modelErrors[static_cast<std::size_t>(modelError)];
+  return located(Where{experiment_.file, entry.path}, "", [&] { return truth.withErrors(entry.errors); });
+}
+
+SensorSet StudyFactory::sensors(const Model& model, int set) const {
+  const auto& entry = experiment_.sensorSets[static_cast<std::size_t>(set)];
+  SensorSet out;
+  for (const auto& sensor : entry.sensors)
+    out.add(located(Where{experiment_.file, sensor.path}, "", [&] {
+      try {
+        return PluginRegistry::instance().createSensor(sensor.plugin, model, sensor.parameters);
+      } catch (const InputError& e) {
+        // The plugin sees only its own keys; a misspelt key of mbobs's own ("std_scale",
+        // "plugin") reaches it as unknown, and only mbobs can suggest the right one.
+        const std::string what = e.what();
+        for (const auto& item : sensor.parameters.items()) {
+          const std::string nearest = JsonReader::nearest(item.key(), {"std_scale", "plugin"});
+          if (!nearest.empty() && what.find("unknown key '" + item.key() + "'") != std::string::npos &&
+              what.find("did you mean") == std::string::npos)
+            throw InputError(what + "; did you mean '" + nearest + "'? (read by mbobs, not by the sensor)");
+        }
+        throw;
+      }
+    }));
+  return out;
+}
+
+Eigen::VectorXd StudyFactory::stdScale(const SensorSet& sensors, int set) const {
+  const auto& entry = experiment_.sensorSets[static_cast<std::size_t>(set)];
+  Eigen::VectorXd kappa = Eigen::VectorXd::Ones(sensors.dimension());
+  for (std::size_t k = 0; k < entry.sensors.size() && k < sensors.size(); ++k) {
+    const auto& scale = entry.sensors[k].stdScale;
+    const int d = sensors[k].dimension();
+    const int offset = sensors.offset(k);
+    if (scale.empty()) continue;
+    if (scale.size() == 1) {
+      kappa.segment(offset, d).setConstant(scale[0]);
+    } else if (static_cast<int>(scale.size()) == d) {
+      for (int c = 0; c < d; ++c) kappa[offset + c] = scale[static_cast<std::size_t>(c)];
+    } else {
+      Where{experiment_.file, entry.sensors[k].path + "/std_scale"}.fail(
+          (d == 1 ? std::string("expected 1 value (the sensor has 1 channel)")
+                  : "expected 1 value or " + std::to_string(d) + " (the sensor has " + std::to_string(d) + " channels)") +
+          ", got " + std::to_string(scale.size()) + " values");
+    }
+  }
+  return kappa;
+}
+
+bool StudyFactory::tuned(int filter, int set) const {
+  if (referenceTuning_) return false;
+  const auto& f = experiment_.filters[static_cast<std::size_t>(filter)];
+  return f.overrideFor(experiment_.sensorSets[static_cast<std::size_t>(set)].name) != nullptr;
+}
+
+nlohmann::json StudyFactory::filterParameters(int filter, int set) const {
+  const auto& f = experiment_.filters[static_cast<std::size_t>(filter)];
+  nlohmann::json parameters = f.parameters;
+  if (referenceTuning_) return parameters;
+  if (const auto* o = f.overrideFor(experiment_.sensorSets[static_cast<std::size_t>(set)].name))
+    for (const auto& item : o->parameters.items()) parameters[item.key()] = item.value();
+  return parameters;
+}
+
+std::unique_ptr<Filter> StudyFactory::filter(int filter) const {
+  const auto& f = experiment_.filters[static_cast<std::size_t>(filter)];
+  return located(Where{experiment_.file, f.path + "/plugin"}, "",
+                 [&] { return PluginRegistry::instance().createFilter(f.plugin); });
+}
+
+ValidationSummary validateObjects(const Experiment& e, bool referenceTuning) {
+  const StudyFactory factory(e, referenceTuning);
+  factory.requirePlugin(PluginKind::model, e.modelPlugin, "/model/plugin");
+  for (const auto& set : e.sensorSets)
+    for (const auto& sensor : set.sensors)
+      factory.requirePlugin(PluginKind::sensor, sensor.plugin, sensor.path + "/plugin");
+  for (const auto& filter : e.filters) factory.requirePlugin(PluginKind::filter, filter.plugin, filter.path + "/plugin");
+
+  ValidationSummary summary;
+  const Where modelAt{e.file, "/model"};
+  const auto truth = factory.truthModel();
+  located(modelAt, "the initial state of the model", [&] {
+    Kinematics kinematics(*truth);
+    return initialState(*truth, kinematics);
+  });
+  for (std::size_t m = 0; m < e.modelErrors.size(); ++m) {
+    const auto bad = factory.filterModel(*truth, static_cast<int>(m));
+    const Where errorAt{e.file, e.modelErrors[m].path};
+    for (std::size_t s = 0; s < e.sensorSets.size(); ++s) {
+      const auto& set = e.sensorSets[s];
+      const auto truthSensors = factory.sensors(*truth, static_cast<int>(s));
+      const auto filterSensors = factory.sensors(*bad, static_cast<int>(s));
+      const Eigen::VectorXd kappa = factory.stdScale(filterSensors, static_cast<int>(s));
+      for (std::size_t f = 0; f < e.filters.size(); ++f) {
+        const auto& filter = e.filters[f];
+        if (!filter.runsOn(set.name)) continue;
+        const bool tuned = factory.tuned(static_cast<int>(f), static_cast<int>(s));
+        const auto parameters = factory.filterParameters(static_cast<int>(f), static_cast<int>(s));
+        const std::string parametersPath =
+            (tuned ? filter.overrideFor(set.name)->path : filter.path) + "/parameters";
+        const auto setup = located(errorAt, "the initial state of the filter's model", [&] {
+          return makeFilterSetup(*bad, filterSensors, kappa, e.dt, parameters);
+        });
+        auto instance = factory.filter(static_cast<int>(f));
+        located(Where{e.file, parametersPath},
+                "filter '" + filter.name + "' on sensor set '" + set.name + "'",
+                [&] { instance->initialize(setup); });
+        summary.resolvedFilters.push_back({{"filter", filter.name},
+                                           {"plugin", filter.plugin},
+                                           {"sensor_set", set.name},
+                                           {"model_error", e.modelErrors[m].name},
+                                           {"tuned", tuned},
+                                           {"parameters", instance->resolvedParameters()}});
+      }
+    }
+  }
+
+  std::set<std::pair<int, std::string>> used;
+  used.insert({static_cast<int>(PluginKind::model), e.modelPlugin});
+  for (const auto& set : e.sensorSets)
+    for (const auto& sensor : set.sensors) used.insert({static_cast<int>(PluginKind::sensor), sensor.plugin});
+  for (const auto& filter : e.filters) used.insert({static_cast<int>(PluginKind::filter), filter.plugin});
+  for (const auto& plugin : PluginRegistry::instance().plugins())
+    if (used.count({static_cast<int>(plugin.kind), plugin.name}))
+      summary.plugins.push_back({{"kind", kindWord(plugin.kind)},
+                                 {"name", plugin.name},
+                                 {"version", plugin.version},
+                                 {"file", plugin.file}});
+  summary.runs = expandGrid(e).size();
+  return summary;
+}
+
+}  // namespace mbobs::runner

@@ -1,0 +1,34 @@
+#include "mbobs/runner/outputs.hpp"
+
+#include "mbobs/runner/plots.hpp"
+
+namespace mbobs::runner {
+
+void writeStudyFiles(const OutputFolder& folder, const Experiment& e, const std::vector<RunResult>& runs,
+                     const ResultsHeader& header, ReportContext context, const nlohmann::json& manifest,
+                     const std::string& gnuplot, int jobs) {
+  if (e.output.plots && !gnuplot.empty()) {
+    // The data and script stay beside the plot (paths relative to plots/), to re-plot.
+    const auto plot = studyPlot(e, runs, "accuracy-vs-cost.dat", "accuracy-vs-cost.png");
+    if (plot.panels > 0) {
+      folder.write("plots/accuracy-vs-cost.dat", plot.data);
+      folder.write("plots/accuracy-vs-cost.gp", plot.script);
+      const auto errors = renderPlots(gnuplot, {(folder.staging() / "plots/accuracy-vs-cost.gp").string()},
+                                      (folder.staging() / "plots").string(), jobs);
+      if (errors.front().empty()) context.studyPlot = kStudyPlot;
+      else context.plotNotes.push_back("The accuracy-against-cost plot failed: " + errors.front());
+    } else {
+      context.plotNotes.push_back("No accuracy-against-cost plot: no run finished with a cost.");
+    }
+  } else if (e.output.plots) {
+    context.plotNotes.push_back("No plots: gnuplot was not found (Debian: apt-get install gnuplot-nox).");
+  } else {
+    context.plotNotes.push_back("Plots are off in the experiment (\"output\": {\"plots\": false}).");
+  }
+  folder.write("results.json", resultsToJson(header, runs).dump(2) + "\n");
+  folder.write("results.csv", resultsCsv(runs));
+  folder.write("report.md", reportMarkdown(e, runs, context));
+  folder.write("manifest.json", manifest.dump(2) + "\n");
+}
+
+}  // namespace mbobs::runner

@@ -1,0 +1,211 @@
+#include "mbobs/runner/plots.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "mbobs/runner/history.hpp"
+
+extern char** environ;
+
+namespace mbobs::runner {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A gnuplot single-quoted string ('' stands for ').
+std::string quoted(const std::string& text) {
+  std::string out = "'";
+  for (const char c : text) {
+    if (c == '\'') out += "''";
+    else if (c != '\n' && c != '\r') out += c;
+  }
+  return out + "'";
+}
+
+/// A gnuplot data-file string: double quotes, none inside.
+std::string dataString(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) out += c == '"' ? '\'' : c;
+  return out + "\"";
+}
+
+}  // namespace
+
+std::string findGnuplot() {
+  const char* path = std::getenv("PATH");
+  std::string folders = path != nullptr ? path : "/usr/bin:/bin";
+  std::size_t start = 0;
+  while (start <= folders.size()) {
+    const auto end = std::min(folders.find(':', start), folders.size());
+    const std::string folder = folders.substr(start, end - start);
+    if (!folder.empty()) {
+      const std::string candidate = folder + "/gnuplot";
+      if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+    }
+    start = end + 1;
+  }
+  return "";
+}
+
+std::string runPlotScript(const std::string& csv, const std::string& png, const RunResult& run) {
+  const int f = static_cast<int>(run.dofNames.size());
+  std::ostringstream s;
+  s << "set terminal pngcairo size 1500," << std::max(1, f) * 380 + 60 << " noenhanced font ',10'\n"
+    << "set output " << quoted(png) << "\n"
+    << "set datafile separator ','\n"
+    << "set multiplot layout " << std::max(1, f) << ",3 title "
+    << quoted(run.filter + " on " + run.sensorSet + " (" + run.model + ", " + run.modelError +
+              ", repetition " + std::to_string(run.spec.repetition) + ", " + toString(run.status) +
+              (run.status == RunStatus::diverged ? " at step " + std::to_string(run.divergedAtStep) : "") + ")")
+    << "\n"
+    << "set grid\nset xlabel 't (s)'\nset key top left box opaque\n"
+    << "set style fill transparent solid 0.25 noborder\n";
+  const char* quantities[] = {"position", "velocity", "acceleration"};
+  for (int j = 0; j < f; ++j)
+    for (int kind = 0; kind < 3; ++kind) {
+      const int base = 2 + kHistoryColumnsPerDof * j + 4 * kind;  // truth column
+      const std::string dof = run.dofNames[static_cast<std::size_t>(j)];
+      s << "set title " << quoted(dof + " " + quantities[kind]) << "\n";
+      if (j == 0 && kind == 0) s << "set key\n";
+      else s << "unset key\n";
+      s << "plot ";
+      if (kind < 2)
+        s << quoted(csv) << " skip 1 using 1:($" << base + 1 << "-2*$" << base + 3 << "):($" << base + 1
+          << "+2*$" << base + 3 << ") with filledcurves lc rgb '#4a90d9' title 'estimate +/- 2 sigma', ";
+      s << quoted(csv) << " skip 1 using 1:" << base << " with lines lw 2 lc rgb 'black' title 'truth', "
+        << quoted(csv) << " skip 1 using 1:" << base + 2
+        << " with lines dt 2 lw 1.5 lc rgb '#2ca02c' title 'uncorrected model', " << quoted(csv)
+        << " skip 1 using 1:" << base + 1 << " with lines lw 1.5 lc rgb '#1f4fbf' title 'estimate'\n";
+    }
+  s << "unset multiplot\n";
+  return s.str();
+}
+
+StudyPlot studyPlot(const Experiment& e, const std::vector<RunResult>& runs, const std::string& dataFile,
+                    const std::string& png) {
+  // Mean over repetitions per (model error, sensor set, filter) of the runs with a cost.
+  struct Point {
+    double rmse = 0.0, cost = 0.0;
+    int count = 0;
+  };
+  std::map<std::pair<int, int>, std::map<int, Point>> panels;
+  for (const auto& r : runs) {
+    if (!r.done || r.status != RunStatus::ok || !r.usPerStep || !r.rmse) continue;
+    auto& p = panels[{r.spec.modelError, r.spec.sensorSet}][r.spec.filter];
+    p.rmse += r.rmse->position;
+    p.cost += *r.usPerStep;
+    ++p.count;
+  }
+  StudyPlot out;
+  out.panels = static_cast<int>(panels.size());
+  if (panels.empty()) return out;
+  // One block per (panel, filter), in filter order, NaN where the filter has no point, so
+  // that block panel·F + f is always filter f.
+  const int filters = static_cast<int>(e.filters.size());
+  std::ostringstream data, script;
+  data << "# blocks: panel * " << filters << " + filter; columns: filter, us per step, position RMSE "
+       << "(means over repetitions)\n";
+  std::vector<std::string> titles;
+  for (const auto& [key, points] : panels) {
+    std::string title = e.sensorSets[static_cast<std::size_t>(key.second)].name;
+    if (e.modelErrors.size() > 1) title += " / " + e.modelErrors[static_cast<std::size_t>(key.first)].name;
+    titles.push_back(title);
+    for (int f = 0; f < filters; ++f) {
+      data << "# " << title << "\n" << dataString(e.filters[static_cast<std::size_t>(f)].name) << ' ';
+      const auto it = points.find(f);
+      if (it == points.end()) data << "NaN NaN\n";
+      else data << it->second.cost / it->second.count << ' ' << it->second.rmse / it->second.count << '\n';
+      data << "\n\n";
+    }
+  }
+  static const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
+                                  "#17becf", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22"};
+  const int pointTypes[] = {7, 5, 9, 11, 13, 15};
+  const int n = out.panels;
+  const int columns = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  const int rows = (n + columns - 1) / columns;
+  script << "set terminal pngcairo size " << 600 * columns << "," << 460 * rows + 50
+         << " noenhanced font ',10'\n"
+         << "set output " << quoted(png) << "\n"
+         << "set multiplot layout " << rows << "," << columns << " title "
+         << quoted(e.name + ": accuracy against cost (one point per filter; lower left is better)") << "\n"
+         << "set logscale xy\nset grid\nset key outside right top font ',9'\n"
+         << "set offsets graph 0.1, graph 0.1, graph 0.1, graph 0.1\n"
+         << "set xlabel 'cost (us per filter step)'\nset ylabel 'position RMSE of the DOFs'\n";
+  for (int i = 0; i < n; ++i) {
+    script << "set title " << quoted(titles[static_cast<std::size_t>(i)]) << "\nplot ";
+    for (int f = 0; f < filters; ++f)
+      script << (f == 0 ? "" : ", ") << quoted(dataFile) << " index " << i * filters + f
+             << " using 2:3 with points pt " << pointTypes[f % 6] << " ps 1.6 lc rgb '" << colours[f % 10]
+             << "' title " << quoted(e.filters[static_cast<std::size_t>(f)].name);
+    script << "\n";
+  }
+  script << "unset multiplot\n";
+  out.data = data.str();
+  out.script = script.str();
+  return out;
+}
+
+std::vector<std::string> renderPlots(const std::string& gnuplot, const std::vector<std::string>& scripts,
+                                     const std::string& folder, int jobs) {
+  std::vector<std::string> errors(scripts.size());
+  std::atomic<std::size_t> next{0};
+  const auto worker = [&] {
+    for (;;) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= scripts.size()) return;
+      const std::string log = scripts[i] + ".log";
+      posix_spawn_file_actions_t actions;
+      posix_spawn_file_actions_init(&actions);
+      posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+      posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+      posix_spawn_file_actions_addchdir_np(&actions, folder.c_str());
+      std::vector<char*> argv{const_cast<char*>(gnuplot.c_str()), const_cast<char*>(scripts[i].c_str()), nullptr};
+      pid_t pid = 0;
+      const int spawned = posix_spawn(&pid, gnuplot.c_str(), &actions, nullptr, argv.data(), environ);
+      posix_spawn_file_actions_destroy(&actions);
+      if (spawned != 0) {
+        errors[i] = "cannot start " + gnuplot + ": " + std::strerror(spawned);
+        continue;
+      }
+      int status = 0;
+      while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        std::ifstream in(log);
+        std::string first, line;
+        while (std::getline(in, line))
+          if (!line.empty()) first = line;  // gnuplot's last line says what went wrong
+        errors[i] = "gnuplot failed on " + fs::path(scripts[i]).filename().string() +
+                    (first.empty() ? "" : ": " + first);
+      } else {
+        std::error_code ec;
+        fs::remove(log, ec);
+      }
+    }
+  };
+  const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(std::max(1, jobs)), scripts.size());
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& thread : pool) thread.join();
+  return errors;
+}
+
+}  // namespace mbobs::runner

@@ -1,0 +1,572 @@
+#include "mbobs/runner/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace mbobs::runner {
+namespace {
+
+enum class Metric { position, velocity, acceleration, cost, nees };
+
+/// The runs of one (model error, sensor set, filter) cell, summarised over repetitions.
+struct Cell {
+  std::vector<const RunResult*> runs;
+  int ok = 0, diverged = 0, failed = 0;
+  double mean[5] = {0, 0, 0, 0, 0};
+  double sd[5] = {0, 0, 0, 0, 0};
+  int count[5] = {0, 0, 0, 0, 0};
+  long long firstDivergence = -1;
+  std::string firstMessage;
+  FilterHealth health;
+  int neesDimension = 0;
+  bool tuned = false;
+
+  bool has(Metric m) const { return count[static_cast<int>(m)] > 0; }
+  double value(Metric m) const { return mean[static_cast<int>(m)]; }
+};
+
+using Key = std::tuple<int, int, int>;  // model error, sensor set, filter
+
+std::string fmt(double x) {
+  char buffer[32];
+  if (!std::isfinite(x)) return "n/a";
+  if (x != 0.0 && (std::abs(x) < 1e-3 || std::abs(x) >= 1e5)) std::snprintf(buffer, sizeof buffer, "%.3g", x);
+  else if (std::abs(x) >= 100) std::snprintf(buffer, sizeof buffer, "%.0f", x);
+  else std::snprintf(buffer, sizeof buffer, "%.3g", x);
+  return buffer;
+}
+
+std::string ratio(double a, double b) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.2g", a / b);
+  return buffer;
+}
+
+/// Markdown table text: '|' escaped.
+std::string md(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '|') out += "\\|";
+    else if (c == '\n') out += ' ';
+    else out += c;
+  }
+  return out;
+}
+
+std::map<Key, Cell> summarise(const std::vector<RunResult>& runs) {
+  std::map<Key, Cell> cells;
+  std::map<Key, std::vector<double>> samples[5];
+  for (const auto& r : runs) {
+    if (!r.done) continue;
+    const Key key{r.spec.modelError, r.spec.sensorSet, r.spec.filter};
+    Cell& c = cells[key];
+    c.runs.push_back(&r);
+    c.tuned = c.tuned || r.tuned;
+    if (r.status == RunStatus::ok) ++c.ok;
+    if (r.status == RunStatus::diverged) {
+      ++c.diverged;
+      if (c.firstDivergence < 0 || r.divergedAtStep < c.firstDivergence) c.firstDivergence = r.divergedAtStep;
+    }
+    if (r.status == RunStatus::failed) ++c.failed;
+    if (r.status != RunStatus::ok && c.firstMessage.empty()) c.firstMessage = r.message;
+    c.health.updates += r.health.updates;
+    c.health.skippedNonFinite += r.health.skippedNonFinite;
+    c.health.notPositiveDefinite += r.health.notPositiveDefinite;
+    c.health.nonConvergedIterations += r.health.nonConvergedIterations;
+    c.health.gated += r.health.gated;
+    if (r.status != RunStatus::ok || !r.rmse) continue;
+    samples[0][key].push_back(r.rmse->position);
+    samples[1][key].push_back(r.rmse->velocity);
+    samples[2][key].push_back(r.rmse->acceleration);
+    if (r.usPerStep) samples[3][key].push_back(*r.usPerStep);
+    if (r.neesMean) samples[4][key].push_back(*r.neesMean);
+    c.neesDimension = r.neesDimension;
+  }
+  for (int m = 0; m < 5; ++m)
+    for (const auto& [key, values] : samples[m]) {
+      Cell& c = cells[key];
+      double sum = 0.0;
+      for (const double v : values) sum += v;
+      const double mean = sum / static_cast<double>(values.size());
+      double squares = 0.0;
+      for (const double v : values) squares += (v - mean) * (v - mean);
+      c.mean[m] = mean;
+      c.sd[m] = values.size() > 1 ? std::sqrt(squares / static_cast<double>(values.size() - 1)) : 0.0;
+      c.count[m] = static_cast<int>(values.size());
+    }
+  return cells;
+}
+
+/// Uncorrected-model RMSE per model error (the same for every sensor set and filter).
+std::map<int, DofFigures> uncorrected(const std::vector<RunResult>& runs) {
+  std::map<int, DofFigures> out;
+  for (const auto& r : runs)
+    if (r.done && r.uncorrectedRmse && !out.count(r.spec.modelError)) out[r.spec.modelError] = *r.uncorrectedRmse;
+  return out;
+}
+
+class Writer {
+public:
+  Writer(const Experiment& e, const std::vector<RunResult>& runs, const ReportContext& context)
+      : e_(e), runs_(runs), context_(context), cells_(summarise(runs)), uncorrected_(uncorrected(runs)) {
+    for (const auto& r : runs)
+      if (r.done) ++done_;
+    for (const auto& r : runs)
+      if (r.done && !r.dofNames.empty()) {
+        dofs_ = r.dofNames;
+        break;
+      }
+  }
+
+  std::string text() {
+    header();
+    for (std::size_t m = 0; m < e_.modelErrors.size(); ++m) {
+      if (e_.modelErrors.size() > 1) out_ << "\n## Model error: " << md(e_.modelErrors[m].name) << "\n";
+      tables(static_cast<int>(m));
+      reading(static_cast<int>(m));
+    }
+    consistency();
+    health();
+    unfinished();
+    tuning();
+    cost();
+    plots();
+    return out_.str();
+  }
+
+private:
+  const Cell* cell(int m, int s, int f) const {
+    const auto it = cells_.find(Key{m, s, f});
+    return it == cells_.end() ? nullptr : &it->second;
+  }
+
+  std::string level() const { return e_.modelErrors.size() > 1 ? "###" : "##"; }
+
+  void header() {
+    out_ << "# " << md(e_.name) << "\n\n";
+    if (!e_.note.empty()) out_ << e_.note << "\n\n";
+    if (!context_.complete)
+      out_ << "> **Incomplete study**: it was interrupted; " << done_ << " of " << runs_.size()
+           << " runs finished (runs that did not are left out of every table; runs not timed have no cost).\n\n";
+    if (!context_.shard.whole())
+      out_ << "> **Shard " << context_.shard.text() << "**: this folder holds " << runs_.size() << " of the "
+           << context_.gridRuns << " runs of the study; `mbobs merge` combines the shards into the full report.\n\n";
+    if (context_.mergedShards > 0)
+      out_ << "Merged from " << context_.mergedShards << " shards (`mbobs merge`).\n\n";
+    int ok = 0, diverged = 0, failed = 0;
+    for (const auto& r : runs_) {
+      if (!r.done) continue;
+      ok += r.status == RunStatus::ok;
+      diverged += r.status == RunStatus::diverged;
+      failed += r.status == RunStatus::failed;
+    }
+    std::string errors;
+    for (const auto& m : e_.modelErrors) errors += (errors.empty() ? "" : "; ") + m.name;
+    out_ << "- Model: `" << md(e_.modelPlugin) << "`"
+         << (e_.modelParameters.empty() ? " (default parameters)" : " with " + md(e_.modelParameters.dump()))
+         << "; the filters run on a copy with the model error" << (e_.modelErrors.size() > 1 ? "s " : " ")
+         << md(errors) << ".\n";
+    out_ << "- Δt = " << fmt(e_.dt) << " s, " << fmt(e_.duration) << " s simulated (" << e_.steps()
+         << " filter steps per run); " << e_.repetitions << " Monte Carlo repetition"
+         << (e_.repetitions == 1 ? "" : "s") << " (seed " << e_.seed << ", same noise for every filter).\n";
+    out_ << "- " << done_ << " runs: " << ok << " ok, " << diverged << " diverged, " << failed << " failed.\n";
+    if (context_.referenceTuning) out_ << "- Run with `--reference-tuning`: every tuning override was ignored.\n";
+    out_ << "\nSensor sets:\n\n| sensor set | sensors | note |\n|---|---|---|\n";
+    for (const auto& set : e_.sensorSets) {
+      std::string sensors;
+      for (const auto& sensor : set.sensors) {
+        std::string item = sensor.plugin + " on " + sensor.parameters.value("attach", std::string("?"));
+        nlohmann::json rest = sensor.parameters;
+        rest.erase("attach");
+        if (!rest.empty()) {
+          item += ' ';
+          item += rest.dump();
+        }
+        if (sensor.stdScale.size() == 1 && sensor.stdScale[0] != 1.0) item += " κ=" + fmt(sensor.stdScale[0]);
+        else if (sensor.stdScale.size() > 1) item += " κ=" + nlohmann::json(sensor.stdScale).dump();
+        sensors += (sensors.empty() ? "" : "; ") + item;
+      }
+      out_ << "| " << md(set.name) << " | " << md(sensors) << " | " << md(set.note) << " |\n";
+    }
+    out_ << "\nFilters (parameters not given take the filter's defaults for the model):\n\n"
+         << "| filter | plugin | parameters | note |\n|---|---|---|---|\n";
+    for (const auto& f : e_.filters) {
+      std::string parameters = f.parameters.empty() ? "defaults" : f.parameters.dump();
+      if (!f.overrides.empty()) parameters += " (overrides: see Tuning)";
+      if (!f.sensorSets.empty()) {
+        std::string only;
+        for (const auto& s : f.sensorSets) only += (only.empty() ? "" : ", ") + s;
+        parameters += "; only on " + only;
+      }
+      out_ << "| " << md(f.name) << " | " << md(f.plugin) << " | " << md(parameters) << " | " << md(f.note) << " |\n";
+    }
+  }
+
+  std::string cellText(const Cell* c, Metric metric, bool best) const {
+    if (c == nullptr) return "—";
+    std::string numbers;
+    const int mi = static_cast<int>(metric);
+    if (c->has(metric)) {
+      numbers = fmt(c->mean[mi]);
+      if (c->count[mi] > 1) numbers += " ± " + fmt(c->sd[mi]);
+      if (best) numbers = "**" + numbers + "**";
+      if (c->tuned) numbers += "\\*";
+    }
+    std::string trouble;
+    if (c->diverged > 0) {
+      trouble = c->diverged == static_cast<int>(c->runs.size())
+                    ? "diverged (step " + std::to_string(c->firstDivergence) + ")"
+                    : std::to_string(c->diverged) + "/" + std::to_string(c->runs.size()) + " diverged";
+    }
+    if (c->failed > 0)
+      trouble += (trouble.empty() ? "" : ", ") +
+                 (c->failed == static_cast<int>(c->runs.size()) ? std::string("failed")
+                                                                : std::to_string(c->failed) + " failed");
+    if (numbers.empty() && trouble.empty()) return metric == Metric::cost ? "not timed" : "—";
+    if (numbers.empty()) return trouble;
+    return trouble.empty() ? numbers : numbers + " (" + trouble + ")";
+  }
+
+  void table(int m, Metric metric, const std::string& title, bool withUncorrected) {
+    out_ << "\n" << level() << " " << title << "\n\n| filter |";
+    for (const auto& set : e_.sensorSets) out_ << ' ' << md(set.name) << " |";
+    out_ << "\n|---|";
+    for (std::size_t s = 0; s < e_.sensorSets.size(); ++s) out_ << "---|";
+    out_ << "\n";
+    std::vector<int> best(e_.sensorSets.size(), -1);
+    for (std::size_t s = 0; s < e_.sensorSets.size(); ++s)
+      for (std::size_t f = 0; f < e_.filters.size(); ++f) {
+        const Cell* c = cell(m, static_cast<int>(s), static_cast<int>(f));
+        if (c == nullptr || !c->has(metric)) continue;
+        const Cell* b = best[s] < 0 ? nullptr : cell(m, static_cast<int>(s), best[s]);
+        if (b == nullptr || c->value(metric) < b->value(metric)) best[s] = static_cast<int>(f);
+      }
+    for (std::size_t f = 0; f < e_.filters.size(); ++f) {
+      out_ << "| " << md(e_.filters[f].name) << " |";
+      for (std::size_t s = 0; s < e_.sensorSets.size(); ++s)
+        out_ << ' ' << cellText(cell(m, static_cast<int>(s), static_cast<int>(f)), metric, best[s] == static_cast<int>(f))
+             << " |";
+      out_ << "\n";
+    }
+    if (withUncorrected) {
+      out_ << "| *uncorrected model* |";
+      const auto it = uncorrected_.find(m);
+      for (std::size_t s = 0; s < e_.sensorSets.size(); ++s) {
+        if (it == uncorrected_.end()) {
+          out_ << " — |";
+          continue;
+        }
+        const double v = metric == Metric::position   ? it->second.position
+                         : metric == Metric::velocity ? it->second.velocity
+                                                      : it->second.acceleration;
+        out_ << " *" << fmt(v) << "* |";
+      }
+      out_ << "\n";
+    }
+  }
+
+  bool anyTuned(int m) const {
+    for (const auto& [key, c] : cells_)
+      if (std::get<0>(key) == m && c.tuned) return true;
+    return false;
+  }
+
+  void tables(int m) {
+    const std::string over = e_.repetitions > 1 ? ", mean ± standard deviation over the repetitions" : "";
+    table(m, Metric::position, "Position RMSE of the DOFs (mean over DOFs" + over + ")", true);
+    table(m, Metric::velocity, "Velocity RMSE of the DOFs (mean over DOFs" + over + ")", true);
+    table(m, Metric::acceleration, "Acceleration RMSE of the DOFs (mean over DOFs" + over + ")", true);
+    table(m, Metric::cost, "Cost: µs per filter step (median of " + std::to_string(e_.timingRepetitions) +
+                               " timed repetitions" + over + ")", false);
+    out_ << "\nUnits are those of the DOF coordinates (rad, rad/s, rad/s² for the linkages' angles). "
+            "The best value of each column is in bold; — means the filter does not run on that set.";
+    if (anyTuned(m)) out_ << " \\* marks a tuning override (see Tuning).";
+    if (dofs_.size() > 1) {
+      std::string list;
+      for (const auto& d : dofs_) list += (list.empty() ? "" : ", ") + d;
+      out_ << " Per-DOF values (" << list << ") are in results.json and results.csv.";
+    }
+    out_ << "\n";
+  }
+
+  void reading(int m) {
+    out_ << "\n" << level() << " Reading\n\n";
+    std::map<int, std::vector<std::string>> wins, cheapest;
+    std::vector<std::string> notTracking, unfinished;
+    const auto u = uncorrected_.find(m);
+    int columns = 0;
+    for (std::size_t s = 0; s < e_.sensorSets.size(); ++s) {
+      const std::string& set = e_.sensorSets[s].name;
+      std::vector<int> ranked;
+      for (std::size_t f = 0; f < e_.filters.size(); ++f) {
+        const Cell* c = cell(m, static_cast<int>(s), static_cast<int>(f));
+        if (c == nullptr) continue;
+        if (c->diverged + c->failed > 0)
+          unfinished.push_back(e_.filters[f].name + " on " + set +
+                               (c->diverged > 0 ? " (diverged at step " + std::to_string(c->firstDivergence) + ")"
+                                                : " (failed)"));
+        if (c->has(Metric::position)) ranked.push_back(static_cast<int>(f));
+      }
+      if (ranked.empty()) continue;
+      ++columns;
+      std::sort(ranked.begin(), ranked.end(), [&](int a, int b) {
+        return cell(m, static_cast<int>(s), a)->value(Metric::position) <
+               cell(m, static_cast<int>(s), b)->value(Metric::position);
+      });
+      const Cell* best = cell(m, static_cast<int>(s), ranked[0]);
+      const double bestRmse = best->value(Metric::position);
+      wins[ranked[0]].push_back(set);
+      out_ << "- **" << md(set) << "**: most accurate **" << md(e_.filters[static_cast<std::size_t>(ranked[0])].name)
+           << "** (position RMSE " << fmt(bestRmse);
+      if (u != uncorrected_.end() && bestRmse > 0)
+        out_ << ", " << ratio(u->second.position, bestRmse) << "× below the uncorrected model";
+      out_ << ")";
+      if (ranked.size() > 1) {
+        const Cell* second = cell(m, static_cast<int>(s), ranked[1]);
+        out_ << ", then " << md(e_.filters[static_cast<std::size_t>(ranked[1])].name) << " ("
+             << fmt(second->value(Metric::position)) << ")";
+      }
+      // Cheapest, and the filters no other beats in both accuracy and cost.
+      std::vector<int> timed;
+      for (const int f : ranked)
+        if (cell(m, static_cast<int>(s), f)->has(Metric::cost)) timed.push_back(f);
+      if (!timed.empty()) {
+        const int cheap = *std::min_element(timed.begin(), timed.end(), [&](int a, int b) {
+          return cell(m, static_cast<int>(s), a)->value(Metric::cost) < cell(m, static_cast<int>(s), b)->value(Metric::cost);
+        });
+        cheapest[cheap].push_back(set);
+        out_ << "; cheapest " << md(e_.filters[static_cast<std::size_t>(cheap)].name) << " ("
+             << fmt(cell(m, static_cast<int>(s), cheap)->value(Metric::cost)) << " µs/step)";
+        std::vector<std::string> front;
+        for (const int f : timed) {
+          const Cell* c = cell(m, static_cast<int>(s), f);
+          bool dominated = false;
+          for (const int g : timed) {
+            const Cell* d = cell(m, static_cast<int>(s), g);
+            if (g != f && d->value(Metric::position) <= c->value(Metric::position) &&
+                d->value(Metric::cost) <= c->value(Metric::cost) &&
+                (d->value(Metric::position) < c->value(Metric::position) || d->value(Metric::cost) < c->value(Metric::cost)))
+              dominated = true;
+          }
+          if (!dominated) front.push_back(e_.filters[static_cast<std::size_t>(f)].name);
+        }
+        std::string list;
+        for (const auto& name : front) list += (list.empty() ? "" : ", ") + md(name);
+        out_ << "; best trade-offs (no other filter both more accurate and cheaper): " << list;
+      }
+      out_ << ".\n";
+      for (const int f : ranked) {
+        const Cell* c = cell(m, static_cast<int>(s), f);
+        const double v = c->value(Metric::position);
+        const bool behind = v > 10.0 * bestRmse;
+        const bool noBetter = u != uncorrected_.end() && v >= u->second.position;
+        if (behind || noBetter)
+          notTracking.push_back(e_.filters[static_cast<std::size_t>(f)].name + " on " + set + " (position RMSE " +
+                                fmt(v) + (noBetter ? ", no better than the uncorrected model" : "") +
+                                (behind && !noBetter ? ", " + ratio(v, bestRmse) + "× the best" : "") + ")");
+      }
+    }
+    if (columns > 1) {
+      std::vector<std::pair<int, int>> order;  // wins, filter
+      for (const auto& [f, sets] : wins) order.push_back({static_cast<int>(sets.size()), f});
+      std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) {
+        return a.first != b.first ? a.first > b.first : a.second < b.second;
+      });
+      out_ << "- Overall, most accurate: ";
+      for (std::size_t i = 0; i < order.size(); ++i) {
+        const auto& sets = wins[order[i].second];
+        std::string list;
+        for (const auto& s : sets) list += (list.empty() ? "" : ", ") + md(s);
+        out_ << (i == 0 ? "" : "; ") << "**" << md(e_.filters[static_cast<std::size_t>(order[i].second)].name) << "** on "
+             << sets.size() << " of " << columns << " sensor sets (" << list << ")";
+      }
+      out_ << ".";
+      if (!cheapest.empty()) {
+        out_ << " Cheapest: ";
+        bool first = true;
+        for (const auto& [f, sets] : cheapest) {
+          out_ << (first ? "" : "; ") << md(e_.filters[static_cast<std::size_t>(f)].name) << " on " << sets.size()
+               << " of " << columns;
+          first = false;
+        }
+        out_ << ".";
+      }
+      out_ << "\n";
+    }
+    if (unfinished.empty()) out_ << "- Every filter ran to the end on every sensor set.\n";
+    else {
+      out_ << "- Did not run to the end: ";
+      for (std::size_t i = 0; i < unfinished.size(); ++i) out_ << (i == 0 ? "" : "; ") << md(unfinished[i]);
+      out_ << ".\n";
+    }
+    if (notTracking.empty())
+      out_ << "- Every filter that ran to the end tracks the mechanism (position RMSE below the uncorrected "
+              "model's and within 10× the best filter's on the set).\n";
+    else {
+      out_ << "- Not tracking (position RMSE not below the uncorrected model's, or more than 10× the best "
+              "filter's on the set): ";
+      for (std::size_t i = 0; i < notTracking.size(); ++i) out_ << (i == 0 ? "" : "; ") << md(notTracking[i]);
+      out_ << ".\n";
+    }
+  }
+
+  void consistency() {
+    out_ << "\n## Consistency\n\nMean NEES: the squared Mahalanobis distance of the true error of the "
+            "quantities the filter estimates (its dimension in brackets: a consistent filter averages "
+            "about its dimension), mean over steps"
+         << (e_.repetitions > 1 ? " and repetitions" : "") << ".\n\n| filter |";
+    for (const auto& set : e_.sensorSets) out_ << ' ' << md(set.name) << " |";
+    out_ << "\n|---|";
+    for (std::size_t s = 0; s < e_.sensorSets.size(); ++s) out_ << "---|";
+    out_ << "\n";
+    for (std::size_t m = 0; m < e_.modelErrors.size(); ++m)
+      for (std::size_t f = 0; f < e_.filters.size(); ++f) {
+        out_ << "| " << md(e_.filters[f].name)
+             << (e_.modelErrors.size() > 1 ? " / " + md(e_.modelErrors[m].name) : std::string()) << " |";
+        for (std::size_t s = 0; s < e_.sensorSets.size(); ++s) {
+          const Cell* c = cell(static_cast<int>(m), static_cast<int>(s), static_cast<int>(f));
+          if (c == nullptr || !c->has(Metric::nees)) out_ << " — |";
+          else out_ << ' ' << fmt(c->value(Metric::nees)) << " (" << c->neesDimension << ") |";
+        }
+        out_ << "\n";
+      }
+    out_ << "\nNIS is not reported (`nis_mean` is null in results.json): the Filter interface gives the "
+            "innovation (`lastInnovation()`) but not its covariance S = H P Hᵀ + R, and the runner does "
+            "not invent it.\n";
+  }
+
+  void health() {
+    out_ << "\n## Numerical health\n\nCounters summed over the repetitions of each run (results.json "
+            "`health` has them per run): readings skipped for NaN/Inf, steps whose covariance failed a "
+            "Cholesky test, inner iterations that hit their limit, readings rejected by a gate.\n\n";
+    std::ostringstream rows;
+    for (const auto& [key, c] : cells_) {
+      const auto& h = c.health;
+      if (h.skippedNonFinite + h.notPositiveDefinite + h.nonConvergedIterations + h.gated == 0) continue;
+      rows << "| " << md(e_.filters[static_cast<std::size_t>(std::get<2>(key))].name) << " | "
+           << md(e_.sensorSets[static_cast<std::size_t>(std::get<1>(key))].name)
+           << (e_.modelErrors.size() > 1 ? " / " + md(e_.modelErrors[static_cast<std::size_t>(std::get<0>(key))].name)
+                                         : std::string())
+           << " | " << h.updates << " | " << h.skippedNonFinite << " | " << h.notPositiveDefinite << " | "
+           << h.nonConvergedIterations << " | " << h.gated << " |\n";
+    }
+    if (rows.str().empty()) {
+      out_ << "No filter reported numerical trouble: every counter is 0.\n";
+      return;
+    }
+    out_ << "| filter | sensor set | updates | non-finite skipped | covariance not PD | iterations at limit | gated |\n"
+            "|---|---|---|---|---|---|---|\n"
+         << rows.str() << "\nEvery other run: all counters 0.\n";
+  }
+
+  void unfinished() {
+    std::vector<const RunResult*> list;
+    for (const auto& r : runs_)
+      if (r.done && r.status != RunStatus::ok) list.push_back(&r);
+    if (list.empty()) return;
+    out_ << "\n## Runs that did not finish\n\n| run | filter | sensor set | repetition | status | step | message |\n"
+            "|---|---|---|---|---|---|---|\n";
+    std::size_t shown = 0;
+    for (const auto* r : list) {
+      if (++shown > 40) break;
+      out_ << "| " << r->spec.index << " | " << md(r->filter) << " | " << md(r->sensorSet) << " | " << r->spec.repetition
+           << " | " << toString(r->status) << " | "
+           << (r->divergedAtStep >= 0 ? std::to_string(r->divergedAtStep) : std::string("—")) << " | "
+           << md(r->message) << " |\n";
+    }
+    if (list.size() > 40) out_ << "\n(" << list.size() - 40 << " more in results.json.)\n";
+    out_ << "\nA diverged run's RMSE (in results.json) covers the steps before the divergence; the tables show "
+            "none for it.\n";
+  }
+
+  void tuning() {
+    bool any = false;
+    for (const auto& f : e_.filters) any = any || !f.overrides.empty();
+    if (!any) return;
+    out_ << "\n## Tuning\n\n";
+    if (context_.referenceTuning)
+      out_ << "This study was run with `--reference-tuning`: the overrides below were **not** applied.\n\n";
+    else
+      out_ << "These overrides replace the filter's parameters on the sensor sets named (the cells marked \\*); "
+              "`mbobs run --reference-tuning` runs the same study without them.\n\n";
+    out_ << "| filter | sensor sets | parameters | why |\n|---|---|---|---|\n";
+    for (const auto& f : e_.filters)
+      for (const auto& o : f.overrides) {
+        std::string sets;
+        for (const auto& s : o.sensorSets) sets += (sets.empty() ? "" : ", ") + s;
+        out_ << "| " << md(f.name) << " | " << md(sets) << " | " << md(o.parameters.dump()) << " | " << md(o.note)
+             << " |\n";
+      }
+  }
+
+  void cost() {
+    out_ << "\n## How cost was measured\n\nOnly the filter steps are timed (not the ground truth, the "
+            "synthetic readings or any I/O), with a monotonic clock; each run is timed "
+         << e_.timingRepetitions << " time" << (e_.timingRepetitions == 1 ? "" : "s")
+         << " and the median kept; real-time factor = simulated seconds / wall seconds (in results.json). ";
+    if (context_.mergedShards > 0)
+      out_ << "Each shard measured cost " << context_.timing
+           << " (see the shards' manifests in manifest.json); shards that ran at the same time on one machine "
+              "shared its CPU.";
+    else if (context_.timing == "parallel")
+      out_ << "**Timed in parallel** (`--parallel-timing`, " << context_.jobs
+           << " threads): timed runs shared the CPU, so these costs are inflated and noisier.";
+    else if (context_.jobs > 1)
+      out_ << "Timed **sequentially**: the accuracy pass ran on " << context_.jobs
+           << " threads, then every run was timed again on its own, one at a time, so no two timed runs "
+              "overlapped.";
+    else
+      out_ << "Timed **sequentially** (one job): no two timed runs overlapped.";
+    out_ << " CPU: " << md(context_.cpu) << ".\n";
+  }
+
+  void plots() {
+    out_ << "\n## Plots\n\n";
+    for (const auto& note : context_.plotNotes) out_ << "- " << md(note) << "\n";
+    if (!context_.studyPlot.empty())
+      out_ << "![accuracy against cost](" << context_.studyPlot << ")\n\n";
+    std::map<std::pair<int, int>, std::string> links;  // (set, filter) → plot (repetition 0, first model error)
+    for (const auto& r : runs_)
+      if (r.done && !r.plotFile.empty() && r.spec.repetition == 0)
+        links.insert({{r.spec.sensorSet, r.spec.filter}, r.plotFile});
+    if (links.empty()) {
+      if (context_.plotNotes.empty() && context_.studyPlot.empty()) out_ << "No plots were drawn.\n";
+      return;
+    }
+    out_ << "Per run (repetition 0): truth, uncorrected model and estimate with its ±2σ band.\n\n| filter |";
+    for (const auto& set : e_.sensorSets) out_ << ' ' << md(set.name) << " |";
+    out_ << "\n|---|";
+    for (std::size_t s = 0; s < e_.sensorSets.size(); ++s) out_ << "---|";
+    out_ << "\n";
+    for (std::size_t f = 0; f < e_.filters.size(); ++f) {
+      out_ << "| " << md(e_.filters[f].name) << " |";
+      for (std::size_t s = 0; s < e_.sensorSets.size(); ++s) {
+        const auto it = links.find({static_cast<int>(s), static_cast<int>(f)});
+        out_ << ' ' << (it == links.end() ? std::string("—") : "[plot](" + it->second + ")") << " |";
+      }
+      out_ << "\n";
+    }
+  }
+
+  const Experiment& e_;
+  const std::vector<RunResult>& runs_;
+  const ReportContext& context_;
+  std::map<Key, Cell> cells_;
+  std::map<int, DofFigures> uncorrected_;
+  std::vector<std::string> dofs_;
+  std::size_t done_ = 0;
+  std::ostringstream out_;
+};
+
+}  // namespace
+
+std::string reportMarkdown(const Experiment& experiment, const std::vector<RunResult>& runs,
+                           const ReportContext& context) {
+  return Writer(experiment, runs, context).text();
+}
+
+}  // namespace mbobs::runner

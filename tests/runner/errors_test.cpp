@@ -1,0 +1,280 @@
+// The catalogue of docs/errors.md, "Experiment files", "Options of run, validate and merge"
+// and "Shard folders": one test per entry. Each bad experiment is refused by `mbobs validate`
+// and by `mbobs run` (before anything runs: no output folder appears) with one line on stderr
+// naming the file, the JSON path, what was expected and what was found; exit code 2.
+#include <fstream>
+
+#include <catch2/catch.hpp>
+
+#include "support.hpp"
+
+using namespace runner_test;
+using nlohmann::json;
+
+namespace {
+
+/// `study` is refused by validate and by run with a message holding every part.
+void refused(const json& study, const std::vector<std::string>& parts) {
+  Sandbox box;
+  box.write("bad.json", study);
+  INFO(study.dump());
+  checkOneLineError(box.run("validate bad.json"), parts);
+  checkOneLineError(box.run("run bad.json --out out"), parts);
+  CHECK(box.files() == std::vector<std::string>{"bad.json"});
+}
+
+void refusedText(const std::string& text, const std::vector<std::string>& parts) {
+  Sandbox box;
+  box.writeText("bad.json", text);
+  checkOneLineError(box.run("validate bad.json"), parts);
+  checkOneLineError(box.run("run bad.json --out out"), parts);
+  CHECK(box.files() == std::vector<std::string>{"bad.json"});
+}
+
+json sensor(json study, const char* key, const json& value) {
+  study["sensor_sets"][0]["sensors"][0][key] = value;
+  return study;
+}
+
+}  // namespace
+
+TEST_CASE("errors: a missing experiment file", "[runner][errors]") {
+  Sandbox box;
+  checkOneLineError(box.run("validate nothere.json"), {"nothere.json: cannot read: No such file or directory"});
+  checkOneLineError(box.run("run nothere.json --out out"), {"nothere.json: cannot read"});
+  CHECK(box.files().empty());
+}
+
+TEST_CASE("errors: malformed JSON, with line and column", "[runner][errors]") {
+  refusedText("{\n  \"name\": \"x\",\n  \"dt\": ,\n}", {"bad.json: not valid JSON: ", "line 3, column 9"});
+}
+
+TEST_CASE("errors: a key given twice in one object", "[runner][errors]") {
+  refusedText(R"({"name": "a", "sensor_sets": [{"name": "s", "name": "t"}]})",
+              {"bad.json: /sensor_sets/0/name: key given twice"});
+}
+
+TEST_CASE("errors: the document is not an object", "[runner][errors]") {
+  refusedText("[1, 2]", {"bad.json: expected a JSON object at the top level, got array [1,2]"});
+}
+
+TEST_CASE("errors: an unknown key, with the nearest valid key", "[runner][errors]") {
+  json study = smallStudy();
+  study["duraton"] = study["duration"];
+  study.erase("duration");
+  refused(study, {"bad.json: /duraton: unknown key 'duraton'; did you mean 'duration'?", "expected one of: name,"});
+  json nested = smallStudy();
+  nested["sensor_sets"][1]["sensor"] = nested["sensor_sets"][1]["sensors"];
+  nested["sensor_sets"][1].erase("sensors");
+  refused(nested, {"bad.json: /sensor_sets/1/sensor: unknown key 'sensor'; did you mean 'sensors'?"});
+  json output = smallStudy();
+  output["output"]["plot"] = false;
+  refused(output, {"bad.json: /output/plot: unknown key 'plot'; did you mean 'plots'?"});
+}
+
+TEST_CASE("errors: a missing required key", "[runner][errors]") {
+  json study = smallStudy();
+  study.erase("dt");
+  refused(study, {"bad.json: /dt: missing required key (expected the filter step in seconds)"});
+  json noPlugin = smallStudy();
+  noPlugin["filters"][1].erase("plugin");
+  refused(noPlugin, {"bad.json: /filters/1/plugin: missing required key"});
+  json noSets = smallStudy();
+  noSets.erase("sensor_sets");
+  refused(noSets, {"bad.json: /sensor_sets: missing required key"});
+}
+
+TEST_CASE("errors: a value of the wrong type", "[runner][errors]") {
+  json study = smallStudy();
+  study["dt"] = "0.005";
+  refused(study, {"bad.json: /dt: expected a positive number of seconds, got string \"0.005\""});
+  json set = smallStudy();
+  set["sensor_sets"][0]["sensors"] = json::object();
+  refused(set, {"bad.json: /sensor_sets/0/sensors: expected a non-empty array of sensors, got an empty object"});
+  json plots = smallStudy();
+  plots["output"]["plots"] = "yes";
+  refused(plots, {"bad.json: /output/plots: expected true or false, got string \"yes\""});
+  json parameters = smallStudy();
+  parameters["filters"][0]["parameters"] = json::array({1});
+  refused(parameters, {"bad.json: /filters/0/parameters: expected an object of filter parameters, got array [1]"});
+}
+
+TEST_CASE("errors: a zero or negative dt", "[runner][errors]") {
+  json zero = smallStudy();
+  zero["dt"] = 0;
+  refused(zero, {"bad.json: /dt: expected a positive number of seconds, got number 0"});
+  json negative = smallStudy();
+  negative["dt"] = -0.005;
+  refused(negative, {"bad.json: /dt: expected a positive number of seconds, got number -0.005"});
+}
+
+TEST_CASE("errors: a zero or negative duration", "[runner][errors]") {
+  json study = smallStudy();
+  study["duration"] = -1;
+  refused(study, {"bad.json: /duration: expected a positive number of seconds, got number -1"});
+}
+
+TEST_CASE("errors: a duration shorter than dt", "[runner][errors]") {
+  json study = smallStudy();
+  study["duration"] = 0.001;
+  refused(study, {"bad.json: /duration: expected at least dt = 0.005 s (one filter step), got number 0.001"});
+}
+
+TEST_CASE("errors: more than 1e7 steps", "[runner][errors]") {
+  json study = smallStudy();
+  study["duration"] = 1e6;
+  refused(study, {"bad.json: /duration: expected at most 1e7 steps of dt"});
+}
+
+TEST_CASE("errors: repetitions and timing repetitions out of range", "[runner][errors]") {
+  json zero = smallStudy();
+  zero["repetitions"] = 0;
+  refused(zero, {"bad.json: /repetitions: expected an integer from 1 to 1000000, got number 0"});
+  json fraction = smallStudy();
+  fraction["timing_repetitions"] = 2.5;
+  refused(fraction, {"bad.json: /timing_repetitions: expected an integer from 1 to 1000, got number 2.5"});
+}
+
+TEST_CASE("errors: a negative seed", "[runner][errors]") {
+  json study = smallStudy();
+  study["seed"] = -3;
+  refused(study, {"bad.json: /seed: expected a non-negative integer (below 2^64), got number -3"});
+}
+
+TEST_CASE("errors: an empty list of sensor sets, sensors or filters", "[runner][errors]") {
+  json study = smallStudy();
+  study["filters"] = json::array();
+  refused(study, {"bad.json: /filters: expected a non-empty array of filters, got an empty array"});
+}
+
+TEST_CASE("errors: two sensor sets, filters or model errors of one name", "[runner][errors]") {
+  json sets = smallStudy();
+  sets["sensor_sets"][1]["name"] = "gyro coupler";
+  refused(sets, {"bad.json: /sensor_sets/1/name: expected a name no other sensor set has, got \"gyro coupler\""});
+  json filters = smallStudy();
+  filters["filters"][1]["plugin"] = "errorEKF";
+  refused(filters, {"bad.json: /filters/1: expected a filter \"name\" no other filter has, got \"errorEKF\""});
+}
+
+TEST_CASE("errors: a negative sigma", "[runner][errors]") {
+  refused(sensor(smallStudy(), "sigma", -0.1),
+          {"bad.json: /sensor_sets/0/sensors/0/sigma: expected a non-negative number, got number -0.1"});
+}
+
+TEST_CASE("errors: a sampling period that is not a multiple of dt", "[runner][errors]") {
+  refused(sensor(smallStudy(), "period_s", 0.007),
+          {"bad.json: /sensor_sets/0/sensors/0/period_s: expected a multiple of dt = 0.005 s (or 0 for every step), "
+           "got number 0.007"});
+  refused(sensor(smallStudy(), "period_s", -0.01),
+          {"bad.json: /sensor_sets/0/sensors/0/period_s: expected a non-negative number of seconds"});
+}
+
+TEST_CASE("errors: a std_scale (kappa) that is not positive or does not fit the channels", "[runner][errors]") {
+  refused(sensor(smallStudy(), "std_scale", 0),
+          {"bad.json: /sensor_sets/0/sensors/0/std_scale: expected a positive number or an array of positive numbers"});
+  refused(sensor(smallStudy(), "std_scale", json::array({1, 2})),
+          {"bad.json: /sensor_sets/0/sensors/0/std_scale: expected 1 value (the sensor has 1 channel), got 2 values"});
+}
+
+TEST_CASE("errors: an unknown model, sensor or filter plugin, with the nearest name", "[runner][errors]") {
+  json model = smallStudy();
+  model["model"]["plugin"] = "furbar";
+  refused(model, {"bad.json: /model/plugin: expected the name of a model plugin (", "got \"furbar\"; did you mean 'fourbar'?"});
+  refused(sensor(smallStudy(), "plugin", "gyroscop"),
+          {"bad.json: /sensor_sets/0/sensors/0/plugin: expected the name of a sensor plugin", "did you mean 'gyroscope'?"});
+  json filter = smallStudy();
+  filter["filters"][1]["plugin"] = "DEFK";
+  refused(filter, {"bad.json: /filters/1/plugin: expected the name of a filter plugin", "got \"DEFK\"; did you mean 'DEKF'?"});
+}
+
+TEST_CASE("errors: a sensor attached to a body the model does not have", "[runner][errors]") {
+  refused(sensor(smallStudy(), "attach", "wheel"),
+          {"bad.json: /sensor_sets/0/sensors/0: ", "'wheel'", "coupler"});
+  refused(sensor(smallStudy(), "attach", "couple"), {"bad.json: /sensor_sets/0/sensors/0: ", "did you mean 'coupler'?"});
+}
+
+TEST_CASE("errors: a sensor parameter the sensor plugin does not know", "[runner][errors]") {
+  refused(sensor(smallStudy(), "sigm", 0.1),
+          {"bad.json: /sensor_sets/0/sensors/0: ", "unknown key 'sigm'", "did you mean 'sigma'?"});
+  refused(sensor(smallStudy(), "std_scal", 2),
+          {"bad.json: /sensor_sets/0/sensors/0: ", "unknown key 'std_scal'", "did you mean 'std_scale'?"});
+}
+
+TEST_CASE("errors: a filter parameter the filter refuses", "[runner][errors]") {
+  json study = smallStudy();
+  study["filters"][0]["parameters"] = {{"transition_noise_zpp", -1.0}};
+  refused(study, {"bad.json: /filters/0/parameters: filter 'errorEKF' on sensor set 'gyro coupler': ", "transition_noise_zpp"});
+  json unknown = smallStudy();
+  unknown["filters"][1]["parameters"] = {{"init_var_zz", 1.0}};
+  refused(unknown, {"bad.json: /filters/1/parameters: filter 'DEKF'", "init_var_zz"});
+}
+
+TEST_CASE("errors: a model parameter the model refuses", "[runner][errors]") {
+  json study = smallStudy();
+  study["model"]["parameters"] = {{"gravity", -9.81}};
+  refused(study, {"bad.json: /model: ", "gravity"});
+}
+
+TEST_CASE("errors: an unknown model error, with the nearest name", "[runner][errors]") {
+  json study = smallStudy();
+  study["model_errors"]["kinds"][0] = "gravty";
+  refused(study, {"bad.json: /model_errors/kinds/0: expected a model error (gravity,", "got \"gravty\"; did you mean 'gravity'?"});
+}
+
+TEST_CASE("errors: a filter's sensor set or override that names no sensor set", "[runner][errors]") {
+  json only = smallStudy();
+  only["filters"][0]["sensor_sets"] = {"gyro couple"};
+  refused(only, {"bad.json: /filters/0/sensor_sets/0: expected the name of a sensor set (gyro coupler, encoder crank), "
+                 "got \"gyro couple\"; did you mean 'gyro coupler'?"});
+  json override = smallStudy();
+  override["filters"][0]["overrides"] = json::parse(R"([{"sensor_sets": ["encoder"], "parameters": {}}])");
+  refused(override, {"bad.json: /filters/0/overrides/0/sensor_sets/0: expected the name of a sensor set"});
+}
+
+TEST_CASE("errors: two overrides of one filter on the same sensor set", "[runner][errors]") {
+  json study = smallStudy();
+  study["filters"][0]["overrides"] = json::parse(R"([{"sensor_sets": ["gyro coupler"], "parameters": {}},
+                                                     {"sensor_sets": ["gyro coupler"], "parameters": {}}])");
+  refused(study, {"bad.json: /filters/0/overrides/1/sensor_sets/0: sensor set \"gyro coupler\" already has an override"});
+}
+
+TEST_CASE("errors: bad --jobs and --shard values", "[runner][errors]") {
+  Sandbox box;
+  box.write("small.json", smallStudy());
+  checkOneLineError(box.run("run small.json --jobs -1 --out out"), {"--jobs"});
+  checkOneLineError(box.run("run small.json --shard 4/3 --out out"), {"--shard: expected K/N with 1 <= K <= N", "'4/3'"});
+  checkOneLineError(box.run("run small.json --shard 1-3 --out out"), {"--shard", "'1-3'"});
+  CHECK(box.files() == std::vector<std::string>{"small.json"});
+}
+
+TEST_CASE("errors: an output folder that exists (without --force)", "[runner][errors]") {
+  Sandbox box;
+  box.write("small.json", smallStudy());
+  fs::create_directory(box.work / "out");
+  checkOneLineError(box.run("run small.json --out out"), {"'out' exists already and was left untouched; pass --force"});
+  CHECK(fs::is_empty(box.work / "out"));
+}
+
+TEST_CASE("errors: --force on a folder that is not mbobs results", "[runner][errors]") {
+  Sandbox box;
+  box.write("small.json", smallStudy());
+  fs::create_directory(box.work / "mine");
+  std::ofstream(box.work / "mine/thesis.tex") << "x";
+  checkOneLineError(box.run("run small.json --out mine --force"),
+                    {"'mine' is not empty and holds no manifest.json", "not replaced even with --force"});
+  CHECK(fs::exists(box.work / "mine/thesis.tex"));
+}
+
+TEST_CASE("errors: --out names a file", "[runner][errors]") {
+  Sandbox box;
+  box.write("small.json", smallStudy());
+  checkOneLineError(box.run("run small.json --out small.json"), {"'small.json' exists and is not a folder"});
+}
+
+TEST_CASE("errors: merge of folders that are not results folders", "[runner][errors]") {
+  Sandbox box;
+  fs::create_directory(box.work / "empty");
+  checkOneLineError(box.run("merge empty --out merged"), {"'empty' holds no manifest.json and results.json"});
+  checkOneLineError(box.run("merge nowhere --out merged"), {"'nowhere' is not a folder"});
+  CHECK_FALSE(fs::exists(box.work / "merged"));
+}

@@ -1,0 +1,26 @@
+# The runner tests: the library (grid, seeds, experiment parsing) linked directly, and the
+# mbobs program run in temporary folders (run, validate, merge) with the build tree's plugins.
+# A fixture filter that diverges or throws on request is built into lib/mbobs/runner-fixtures,
+# a folder the registry never searches by itself; the tests pass it with --plugins.
+target_link_libraries(${MBOBS_TEST_TARGET} PRIVATE mbobs_runner)
+set(MBOBS_RUNNER_FIXTURE_DIR ${PROJECT_BINARY_DIR}/lib/mbobs/runner-fixtures)
+add_library(mbobs_runner_fixture_scripted_filter MODULE ${CMAKE_CURRENT_LIST_DIR}/fixtures/scripted_filter.cpp)
+target_link_libraries(mbobs_runner_fixture_scripted_filter PRIVATE mbobs_core mbobs_warnings Boost::headers)
+target_include_directories(mbobs_runner_fixture_scripted_filter PRIVATE ${PROJECT_SOURCE_DIR}/plugins/include)
+set_target_properties(mbobs_runner_fixture_scripted_filter PROPERTIES
+  PREFIX "lib"
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON
+  BUILD_RPATH "$ORIGIN/../.."
+  LIBRARY_OUTPUT_DIRECTORY ${MBOBS_RUNNER_FIXTURE_DIR})
+add_dependencies(${MBOBS_TEST_TARGET} mbobs mbobs_runner_fixture_scripted_filter)
+foreach(plugin mbobs_fourbar mbobs_fivebar mbobs_gyroscope mbobs_encoder mbobs_errorEKF mbobs_CEKF
+               mbobs_DEKF mbobs_UKF mbobs_SCKF mbobs_DIEKFpm)
+  if(TARGET ${plugin})
+    add_dependencies(${MBOBS_TEST_TARGET} ${plugin})
+  endif()
+endforeach()
+target_compile_definitions(${MBOBS_TEST_TARGET} PRIVATE
+  MBOBS_TEST_PROGRAM="$<TARGET_FILE:mbobs>"
+  MBOBS_RUNNER_FIXTURE_DIR="${MBOBS_RUNNER_FIXTURE_DIR}"
+  MBOBS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
