@@ -33,6 +33,9 @@ public:
     velocityTerm_.resize(m);
     multiplierForce_.resize(m);
     constraintResidual_.resize(m);
+    b_ = Eigen::VectorXd::Zero(m);
+    bDot_ = Eigen::VectorXd::Zero(m);
+    bDdot_ = Eigen::VectorXd::Zero(m);
     tangent_ = makeDenseLu(n);
   }
   std::string name() const override { return "ali3p"; }
@@ -53,6 +56,8 @@ public:
     const double alpha = options_.penalty;
     const double h2 = 0.25 * dt * dt;
     const double tNew = s.t + dt;
+    const bool driven = model_.hasDrivingConstraints();
+    if (driven) model_.drivingTerms(tNew, b_, bDot_, bDdot_);  // Φ(q) = b(t) at t_{n+1}
     if (!started_ && options_.startFromGivenAcceleration) previousAcceleration_ = s.qpp;
     started_ = true;
     const auto& a = previousAcceleration_;
@@ -69,6 +74,7 @@ public:
       if (!model_.hasConstantMassMatrix()) model_.massMatrix(s.q, M_);
       model_.constraintJacobian(s.q, phiq_);
       model_.constraints(s.q, phi_);
+      if (driven) phi_ -= b_;
       model_.forces(s.q, s.qp, tNew, Q_);
       Q_ += extra_;
       model_.forceJacobians(s.q, s.qp, tNew, K_, C_);
@@ -85,6 +91,7 @@ public:
       s.qp = (2.0 / dt) * s.q + qpHat_;
       s.qpp = (4.0 / (dt * dt)) * s.q + qppHat_;
       model_.constraints(s.q, phi_);
+      if (driven) phi_ -= b_;
       lambda_ += alpha * phi_;
       ++report.iterations;
       report.correctionNorm = delta_.norm();
@@ -99,11 +106,14 @@ public:
     W_ = M_ + (0.5 * dt) * C_ + h2 * K_;
     for (int pass = 0; pass < options_.maxProjections; ++pass) {
       work_.noalias() = W_ * s.qp;
+      if (driven) work_.noalias() += (h2 * alpha) * (phiq_.transpose() * bDot_);  // Φt = −ḃ
       tangent_->solve(work_, s.qp);
       constraintResidual_.noalias() = phiq_ * s.qp;
+      if (driven) constraintResidual_ -= bDot_;
       if (constraintResidual_.lpNorm<Eigen::Infinity>() <= options_.projectionTolerance) break;
     }
     model_.constraintJacobianDotTimesVelocity(s.q, s.qp, velocityTerm_);
+    if (driven) velocityTerm_ -= bDdot_;  // Φ̇q q̇ + Φtt with Φtt = −b̈
     for (int pass = 0; pass < options_.maxProjections; ++pass) {
       work_.noalias() = W_ * s.qpp;
       work_.noalias() -= (h2 * alpha) * (phiq_.transpose() * velocityTerm_);
@@ -123,7 +133,7 @@ private:
   Ali3pOptions options_;
   Eigen::MatrixXd M_, K_, C_, T_, W_, phiq_;
   Eigen::VectorXd phi_, lambda_, previousAcceleration_, Q_, extra_, residual_, delta_, qpHat_,
-      qppHat_, work_, velocityTerm_, multiplierForce_, constraintResidual_;
+      qppHat_, work_, velocityTerm_, multiplierForce_, constraintResidual_, b_, bDot_, bDdot_;
   std::unique_ptr<LinearSolver> tangent_;
   std::unique_ptr<AccelerationSolver> matrixR_;
   bool started_ = false;  ///< a step was taken since construction or reset()

@@ -49,6 +49,7 @@ void DynamicDerivatives::compute(ConstVectorRef q, ConstVectorRef qp, double t,
     throw InputError("model '" + model_.name() +
                      "': the full-Jacobian dynamic derivatives assume a constant mass matrix");
   const int f = model_.dofCount();
+  kinematics_.setTime(t);
   kinematics_.setConfiguration(q);
   const auto& R = kinematics_.R();
   model_.forces(q, qp, t, Q_);
@@ -56,7 +57,7 @@ void DynamicDerivatives::compute(ConstVectorRef q, ConstVectorRef qp, double t,
   model_.forceJacobians(q, qp, t, K_, C_);
   model_.constraintJacobianDot(q, qp, phiqDot_);
   model_.constraintJacobianDotTimesVelocity(q, qp, c_);
-  c_ = -c_;
+  c_ = kinematics_.drivingAcceleration() - c_;  // c = −Φ̇q q̇ + b̈
   kinematics_.applyS(c_, Sc_);
 
   // z̈ = M̄⁻¹ Rᵀ (Q − M S c)

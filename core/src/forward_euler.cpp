@@ -25,6 +25,7 @@ public:
       zpNew_[k] = s.qp[ind[i]] + dt * s.qpp[ind[i]];
       s.q[ind[i]] += dt * s.qp[ind[i]];
     }
+    kinematics_.setTime(s.t + dt);
     const auto position = kinematics_.solvePosition(s.q);
     kinematics_.solveVelocity(zpNew_, s.qp);
     s.t += dt;

@@ -26,7 +26,9 @@ KinematicDerivatives::KinematicDerivatives(const Model& model)
 
 KinematicDerivatives::~KinematicDerivatives() = default;
 
-void KinematicDerivatives::compute(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp) {
+void KinematicDerivatives::compute(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp,
+                                   double t) {
+  kinematics_.setTime(t);
   kinematics_.setConfiguration(q);
   const auto& R = kinematics_.R();
   model_.constraintJacobianDot(q, qp, phiqDot_);
@@ -38,7 +40,7 @@ void KinematicDerivatives::compute(ConstVectorRef q, ConstVectorRef qp, ConstVec
   dqppDzp_ = 2.0 * dqpDz_;
   // c = −Φ̇q q̇, c_q = −∂(Φ̇q q̇)/∂q, ∂(Sc)/∂q = S (c_q − Φ̇q(q, Sc))
   model_.constraintJacobianDotTimesVelocity(q, qp, c_);
-  c_ = -c_;
+  c_ = kinematics_.drivingAcceleration() - c_;  // c = −Φ̇q q̇ + b̈
   kinematics_.applyS(c_, Sc_);
   model_.velocityTermJacobian(q, qp, cq_);
   cq_ = -cq_;

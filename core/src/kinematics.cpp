@@ -30,10 +30,18 @@ Kinematics::Kinematics(const Model& model, PositionSolverOptions options)
   rhs_.resize(m);
   delta_.resize(m);
   velocityTerm_.resize(m);
+  b_ = Eigen::VectorXd::Zero(m);
+  bDot_ = Eigen::VectorXd::Zero(m);
+  bDdot_ = Eigen::VectorXd::Zero(m);
   lu_ = std::make_unique<Factorization>(m);
 }
 
 Kinematics::~Kinematics() = default;
+
+void Kinematics::setTime(double t) {
+  time_ = t;
+  if (model_.hasDrivingConstraints()) model_.drivingTerms(t, b_, bDot_, bDdot_);
+}
 
 void Kinematics::factorize() {
   const auto& dep = model_.dependentIndices();
@@ -70,6 +78,7 @@ PositionSolveReport Kinematics::solvePosition(VectorRef q) {
   const auto& dep = model_.dependentIndices();
   PositionSolveReport report;
   model_.constraints(q, phi_);
+  phi_ -= b_;
   report.residualNorm = phi_.norm();
   while (!(report.residualNorm <= options_.tolerance) && report.iterations < options_.maxIterations) {
     model_.constraintJacobian(q, phiq_);
@@ -77,6 +86,7 @@ PositionSolveReport Kinematics::solvePosition(VectorRef q) {
     delta_.noalias() = lu_->lu.solve(-phi_);
     scatterAdd(delta_, dep, q);
     model_.constraints(q, phi_);
+    phi_ -= b_;
     report.residualNorm = phi_.norm();
     ++report.iterations;
   }
@@ -87,6 +97,7 @@ PositionSolveReport Kinematics::solvePosition(VectorRef q) {
 
 void Kinematics::solveVelocity(ConstVectorRef zp, VectorRef qp) {
   rhs_.noalias() = -phiIndependent_ * zp;
+  rhs_ += bDot_;
   delta_.noalias() = lu_->lu.solve(rhs_);
   scatter(delta_, model_.dependentIndices(), qp);
   scatter(zp, model_.independentIndices(), qp);
@@ -96,6 +107,7 @@ void Kinematics::solveAcceleration(ConstVectorRef qp, ConstVectorRef zpp, Vector
   model_.constraintJacobianDotTimesVelocity(q_, qp, velocityTerm_);
   rhs_.noalias() = -phiIndependent_ * zpp;
   rhs_ -= velocityTerm_;
+  rhs_ += bDdot_;
   delta_.noalias() = lu_->lu.solve(rhs_);
   scatter(delta_, model_.dependentIndices(), qpp);
   scatter(zpp, model_.independentIndices(), qpp);

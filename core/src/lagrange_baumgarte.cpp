@@ -17,6 +17,9 @@ public:
     phi_.resize(m);
     velocityTerm_.resize(m);
     constraintVelocity_.resize(m);
+    b_ = Eigen::VectorXd::Zero(m);
+    bDot_ = Eigen::VectorXd::Zero(m);
+    bDdot_ = Eigen::VectorXd::Zero(m);
     Q_.resize(n);
     extra_ = Eigen::VectorXd::Zero(n);
     augmented_ = Eigen::MatrixXd::Zero(n + m, n + m);
@@ -36,12 +39,18 @@ public:
     model_.constraints(q, phi_);
     model_.constraintJacobianDotTimesVelocity(q, qp, velocityTerm_);
     model_.forces(q, qp, t, Q_);
+    if (model_.hasDrivingConstraints()) {
+      model_.drivingTerms(t, b_, bDot_, bDdot_);
+      phi_ -= b_;
+      velocityTerm_ -= bDdot_;
+    }
     augmented_.topLeftCorner(n, n) = M_;
     augmented_.topRightCorner(n, m) = phiq_.transpose();
     augmented_.bottomLeftCorner(m, n) = phiq_;
     rhs_.head(n) = Q_ + extra_;
     const double e = options_.epsilon, w = options_.omega;
     constraintVelocity_.noalias() = phiq_ * qp;
+    if (model_.hasDrivingConstraints()) constraintVelocity_ -= bDot_;
     rhs_.tail(m) = -velocityTerm_ - 2.0 * e * w * constraintVelocity_ - w * w * phi_;
     lu_.compute(augmented_);
     solution_.noalias() = lu_.solve(rhs_);
@@ -52,7 +61,7 @@ private:
   const Model& model_;
   BaumgarteOptions options_;
   Eigen::MatrixXd M_, phiq_, augmented_;
-  Eigen::VectorXd phi_, velocityTerm_, constraintVelocity_, Q_, extra_, rhs_, solution_;
+  Eigen::VectorXd phi_, velocityTerm_, constraintVelocity_, b_, bDot_, bDdot_, Q_, extra_, rhs_, solution_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
 };
 

@@ -33,11 +33,12 @@ public:
   Eigen::VectorXd& extraForce() override { return extra_; }
 
   void accelerations(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef qpp) override {
+    kinematics_.setTime(t);
     kinematics_.setConfiguration(q);
     if (!model_.hasConstantMassMatrix()) model_.massMatrix(q, M_);
     const auto& R = kinematics_.R();
     model_.constraintJacobianDotTimesVelocity(q, qp, c_);
-    c_ = -c_;
+    c_ = kinematics_.drivingAcceleration() - c_;  // c = −Φ̇q q̇ + b̈
     kinematics_.applyS(c_, Sc_);
     model_.forces(q, qp, t, Q_);
     Q_ += extra_;

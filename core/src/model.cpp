@@ -16,6 +16,12 @@ void Model::setDependentIndices() {
       dependentIndices_.push_back(i);
 }
 
+void Model::drivingTerms(double, VectorRef b, VectorRef bDot, VectorRef bDdot) const {
+  b.setZero();
+  bDot.setZero();
+  bDdot.setZero();
+}
+
 double Model::kineticEnergy(ConstVectorRef q, ConstVectorRef qp) const {
   Eigen::MatrixXd M(coordinateCount(), coordinateCount());
   massMatrix(q, M);

@@ -96,6 +96,12 @@ public:
     call("Model::constraintVelocityJacobian",
          [&] { inner_->constraintVelocityJacobian(q, qp, out); });
   }
+  bool hasDrivingConstraints() const override {
+    return call("Model::hasDrivingConstraints", [&] { return inner_->hasDrivingConstraints(); });
+  }
+  void drivingTerms(double t, VectorRef b, VectorRef bDot, VectorRef bDdot) const override {
+    call("Model::drivingTerms", [&] { inner_->drivingTerms(t, b, bDot, bDdot); });
+  }
   void forces(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef Q) const override {
     call("Model::forces", [&] { inner_->forces(q, qp, t, Q); });
   }

@@ -8,6 +8,7 @@ namespace mbobs {
 State initialState(const Model& model, Kinematics& kinematics) {
   State s(model.coordinateCount());
   s.q = model.initialPositionGuess();
+  kinematics.setTime(0.0);
   const auto report = kinematics.solvePosition(s.q);
   if (!report.converged && !(report.residualNorm < 1e-10))
     throw NumericalError("model '" + model.name() +
@@ -52,7 +53,10 @@ Trajectory simulate(const Model& model, TimeStepper& stepper, const State& initi
   out.q.resize(steps + 1, n);
   out.qp.resize(steps + 1, n);
   out.qpp.resize(steps + 1, n);
-  Eigen::VectorXd phi(m), velocityTerm(m);
+  Eigen::VectorXd phi(m), velocityTerm(m), b(m), bDot(m), bDdot(m);
+  b.setZero();
+  bDot.setZero();
+  bDdot.setZero();
   Eigen::MatrixXd phiq(m, n);
   auto record = [&](const State& s) {
     const auto row = static_cast<Eigen::Index>(out.t.size());
@@ -62,12 +66,14 @@ Trajectory simulate(const Model& model, TimeStepper& stepper, const State& initi
     out.qpp.row(row) = s.qpp.transpose();
     out.kineticEnergy.push_back(model.kineticEnergy(s.q, s.qp));
     out.potentialEnergy.push_back(model.potentialEnergy(s.q));
+    if (model.hasDrivingConstraints()) model.drivingTerms(s.t, b, bDot, bDdot);
     model.constraints(s.q, phi);
     model.constraintJacobian(s.q, phiq);
     model.constraintJacobianDotTimesVelocity(s.q, s.qp, velocityTerm);
-    out.positionResidual.push_back(phi.lpNorm<Eigen::Infinity>());
-    out.velocityResidual.push_back((phiq * s.qp).lpNorm<Eigen::Infinity>());
-    out.accelerationResidual.push_back((phiq * s.qpp + velocityTerm).lpNorm<Eigen::Infinity>());
+    out.positionResidual.push_back((phi - b).lpNorm<Eigen::Infinity>());
+    out.velocityResidual.push_back((phiq * s.qp - bDot).lpNorm<Eigen::Infinity>());
+    out.accelerationResidual.push_back(
+        (phiq * s.qpp + velocityTerm - bDdot).lpNorm<Eigen::Infinity>());
   };
   stepper.reset();
   State s = initial;

@@ -37,6 +37,7 @@ public:
     gather(s.qpp, ind, zpp_);
     zppNew_ = zpp_;
     const double tNew = s.t + dt;
+    kinematics_.setTime(tNew);
     StepReport report;
     report.converged = false;
     while (report.iterations < options_.maxIterations) {

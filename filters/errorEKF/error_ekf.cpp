@@ -80,7 +80,7 @@ void ErrorEkf::step(const Measurement& measurement) {
   // 3. Update with the readings at this instant, linearised at the predicted state.
   dx_.setZero();
   if (measurement.any()) {
-    derivatives_->compute(state_.q, state_.qp, state_.qpp);
+    derivatives_->compute(state_.q, state_.qp, state_.qpp, state_.t);
     sensors_->measure(state_.q, state_.qp, state_.qpp, predicted_);
     sensors_->jacobians(state_.q, state_.qp, state_.qpp, hq_, hqp_, hqpp_);
     derivatives_->independentJacobians(hq_, hqp_, hqpp_, H_.leftCols(f), H_.rightCols(f), hzpp_);
@@ -91,6 +91,7 @@ void ErrorEkf::step(const Measurement& measurement) {
   // 4. Correction on the manifold, then the error is reset (implicitly: δx⁻ = 0 next step).
   gather(state_.qp, ind, zp_);
   zp_ += dx_.tail(f);
+  kinematics_->setTime(state_.t);
   if (positionProblemCorrection_) {
     scatterAdd(dx_.head(f), ind, state_.q);
     const auto position = kinematics_->solvePosition(state_.q);

@@ -109,7 +109,7 @@ void ErrorEkfFe::step(const Measurement& measurement) {
   P_ += Qd_;
   dx_.setZero();
   if (measurement.any()) {
-    derivatives_->compute(state_.q, state_.qp, state_.qpp);
+    derivatives_->compute(state_.q, state_.qp, state_.qpp, state_.t);
     sensors_->measure(state_.q, state_.qp, state_.qpp, predicted_);
     sensors_->jacobians(state_.q, state_.qp, state_.qpp, hq_, hqp_, hqpp_);
     derivatives_->independentJacobians(hq_, hqp_, hqpp_, H_.leftCols(f), H_.middleCols(f, f),
@@ -123,6 +123,7 @@ void ErrorEkfFe::step(const Measurement& measurement) {
   zp_ += dx_.segment(f, f);
   gather(state_.qpp, ind, zpp_);
   zpp_ += dx_.segment(2 * f, f);
+  kinematics_->setTime(state_.t);
   if (positionProblemCorrection_) {
     scatterAdd(dx_.head(f), ind, state_.q);
     const auto position = kinematics_->solvePosition(state_.q);

@@ -17,8 +17,9 @@ public:
   explicit KinematicDerivatives(const Model& model);
   ~KinematicDerivatives();
 
-  /// Evaluate everything at (q, q̇, q̈); q̈'s independent entries are the z̈ held fixed.
-  void compute(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp);
+  /// Evaluate everything at (q, q̇, q̈) and time t (which matters only for driving
+  /// constraints); q̈'s independent entries are the z̈ held fixed.
+  void compute(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, double t = 0.0);
 
   const Eigen::MatrixXd& R() const { return kinematics_.R(); }  ///< n×f
   const Eigen::MatrixXd& velocityByPosition() const { return dqpDz_; }        ///< ∂q̇/∂z, n×f

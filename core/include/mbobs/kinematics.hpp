@@ -6,7 +6,9 @@
 /// A Kinematics object is the mutable workspace of one model: create it once per run; no
 /// member allocates after construction. setConfiguration(q) evaluates Φq and factorizes its
 /// dependent block Φd (m×m, LU with partial pivoting); every later call until the next
-/// setConfiguration uses that factorization.
+/// setConfiguration uses that factorization. For a model with driving constraints
+/// Φ(q) = b(t), setTime(t) selects the instant the position, velocity and acceleration
+/// problems refer to (t = 0 until set).
 #include <memory>
 
 #include <Eigen/Core>
@@ -40,6 +42,14 @@ public:
   /// from q as given. Does not throw on non-convergence: the report says so. Leaves the
   /// workspace at the returned q (as setConfiguration). Throws NumericalError if Φd is singular.
   PositionSolveReport solvePosition(VectorRef q);
+
+  /// The instant of the driving constraints b(t) (no effect on models without them).
+  void setTime(double t);
+  double time() const { return time_; }
+  /// b(t), ḃ(t), b̈(t) at the current time (zero for models without driving constraints).
+  const Eigen::VectorXd& drivingOffset() const { return b_; }
+  const Eigen::VectorXd& drivingRate() const { return bDot_; }
+  const Eigen::VectorXd& drivingAcceleration() const { return bDdot_; }
 
   /// Evaluate Φq(q), factorize Φd and compute R(q). Throws NumericalError if Φd is singular.
   void setConfiguration(ConstVectorRef q);
@@ -75,6 +85,8 @@ private:
   Eigen::VectorXd rhs_;
   Eigen::VectorXd delta_;
   Eigen::VectorXd velocityTerm_;
+  Eigen::VectorXd b_, bDot_, bDdot_;
+  double time_ = 0.0;
   struct Factorization;
   std::unique_ptr<Factorization> lu_;
 };

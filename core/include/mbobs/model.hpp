@@ -86,6 +86,13 @@ public:
     constraintJacobianDot(q, qp, out);
   }
 
+  /// Driving (rheonomic) constraints, for measured inputs such as a steering angle: the
+  /// constraints are Φ(q) − b(t) = 0 with b(t) zero except in the driven rows, so Φq does not
+  /// depend on t and Φt = −ḃ, Φtt = −b̈. Models without inputs keep the default (b ≡ 0).
+  virtual bool hasDrivingConstraints() const { return false; }
+  /// b(t), ḃ(t), b̈(t) (m each; units of the driven constraints and their rates).
+  virtual void drivingTerms(double t, VectorRef b, VectorRef bDot, VectorRef bDdot) const;
+
   /// Generalized forces Q(q, q̇, t) (n), gravity, springs, dampers and applied torques.
   virtual void forces(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef Q) const = 0;
   /// K = −∂Q/∂q and C = −∂Q/∂q̇ (n×n each).
