@@ -1,0 +1,106 @@
+#pragma once
+/// DIEKFpm: the discrete iterated EKF with the constraints as perfect measurements on the full
+/// multibody state (spec §6.6, the reference's DIEKF_pm; Sanjurjo et al., "Accuracy and
+/// efficiency comparison of various nonlinear Kalman filters applied to multibody models",
+/// Nonlinear Dyn. 88 (2017)).
+///
+/// State X = [q; q̇] in all n coordinates (2n); the DOFs sit at the independent indices
+/// (layout()). One step, from the previous estimate (q, q̇, q̈, P):
+///  1. Plant noise Q in full coordinates from R = R(q) and the per-DOF Van Loan seed Qs, exactly
+///     as SCKF: Q = diag(C11, C22), C11 = v·I except row and column of DOF i = R(:,i)·Qs_z,i
+///     (Qs_z,i = transition_noise_zp·Δt + transition_noise_zpp·Δt³/3), C22 the same with
+///     Qs_ż,i = transition_noise_zpp·Δt, v = dependent_noise_variance (1 in the reference; see
+///     below); P⁻ = F P Fᵀ + Q with F = [I ΔtI; 0 I]; X⁻ = [q + Δt q̇; q̇ + Δt q̈].
+///  2. Iterated EKF on the stacked measurement [y; 0] = [h(q, q̇, q̈); c(q, q̇)] + noise, where
+///     c = [Φ(q); Φq q̇] are the constraints, H = [h_q h_q̇; Φq 0; (Φq q̇)_q Φq] and the noise
+///     covariance is diag(Rn, p·e^(−d·k)·I_2m) at iteration k = 1, 2, ... ("perfect
+///     measurements": a fictitious constraint variance p that decays). Starting from X = X⁻,
+///     repeat while ‖c(X)‖ > constraint_tolerance and k < max_iterations:
+///       q̈ ← matrix R at X;  K = P⁻Hᵀ(H P⁻ Hᵀ + cov_k)⁻¹ (Cholesky);
+///       X ← X⁻ + K·([y; 0] − [h; c] − H·(X⁻ − X))
+///     with h, c, H at the previous iterate X (the Gauss–Newton form of the iterated EKF). ‖c‖ is
+///     taken before the update, so the loop ends one update after it first drops below the
+///     tolerance (as the reference). Only the available reading channels enter h, H and Rn; with
+///     none, only the constraint rows do.
+///  3. P = (I − K H) P⁻ with the last K and H (symmetrized); q̈ = matrix-R accelerations at X.
+/// (Φq q̇)_q is Model::constraintVelocityJacobian, so the five-bar's
+/// "reference_phiq_times_qp_q_bug" model parameter reaches this filter.
+///
+/// Plant noise on the dependent coordinates — a decision (spec §6.5 step 1, §9 #21). The
+/// reference leaves 1 m² (and 1 (m/s)²) per step on the diagonal of every dependent coordinate;
+/// its DOF rows and columns are those of R·diag(Qs)·Rᵀ, so it looks like an unfinished
+/// tangent-space matrix. That completion ("dependent_noise": "tangent") was implemented and
+/// tried: it diverges on every tested case. F ignores the dynamics and the curvature of the
+/// manifold, so F P Fᵀ is not tangent to the constraints at the new point, and the perfect
+/// constraint measurements then remove whole directions of the DOF covariance every step (on the
+/// four-bar the z variance fell from 7.6e-3 to 7e-7 in 80 steps, to 2.5e-8 when P0 was made
+/// tangent too, a variant tried and dropped, while the error stayed 0.2 rad; the run diverged at
+/// step 148). Independent noise on the dependent coordinates absorbs that inconsistency; with it
+/// the z standard deviation follows the 2f-state DEKF's (0.0869 rad after 10 steps for both). So
+/// the identity is the default (it is also what produced the reference numbers: four-bar coupler
+/// gyro, seeds 1..5, z 0.0429 against spec §10.3's 0.0425), and its size is
+/// "dependent_noise_variance".
+///
+/// Parameters (JSON object; unknown keys are rejected):
+///  - the NoiseParameters keys: init_var_z (P0 of every position coordinate, points included, as
+///    the reference), init_var_zp (P0 of every velocity), transition_noise_zp,
+///    transition_noise_zpp (the Van Loan seed); init_var_zpp and transition_noise_z are accepted
+///    and unused. Defaults per model: spec §6.16.
+///  - "dependent_noise" ("diagonal" | "tangent", "diagonal"): "diagonal" is the reference matrix
+///    above; "tangent" is C11 = R·diag(Qs_z)·Rᵀ, C22 = R·diag(Qs_ż)·Rᵀ (kept for study only:
+///    it diverges, see above).
+///  - "dependent_noise_variance" (≥ 0, 1): v, per step, in the squared units of the dependent
+///    coordinates (m² and (m/s)² for the linkages); only with "diagonal".
+///  - "constraint_tolerance" (> 0, 1e-3): on ‖[Φ; Φq q̇]‖₂ (MAX_ERR).
+///  - "max_iterations" (≥ 1, 2000): MAX_IEKF_ITERS; a step that stops there with ‖c‖ above the
+///    tolerance counts one FilterHealth::nonConvergedIterations.
+///  - "perfect_measurement_variance" (> 0, 1e-3): p (PM_VAR).
+///  - "perfect_measurement_decay" (≥ 0, 1): d of p·e^(−d·k) (the reference: e^(−k)).
+#include <memory>
+#include <vector>
+
+#include "kalman_update.hpp"
+#include "mbobs/dynamics.hpp"
+#include "mbobs/filter.hpp"
+#include "mbobs/kinematics.hpp"
+#include "noise_parameters.hpp"
+
+namespace mbobs::filters {
+
+class DiekfPm final : public Filter {
+public:
+  std::string name() const override { return "DIEKFpm"; }
+  void initialize(const FilterSetup& setup) override;
+  void step(const Measurement& measurement) override;
+  const State& estimate() const override { return state_; }
+  const Eigen::MatrixXd& covariance() const override { return P_; }
+  CovarianceLayout layout() const override;
+  nlohmann::json resolvedParameters() const override { return resolved_; }
+  FilterHealth health() const override { return health_; }
+  Eigen::VectorXd lastInnovation() const override { return innovation_.head(appliedChannels_); }
+
+private:
+  void buildPlantNoise();
+
+  const Model* model_ = nullptr;
+  const SensorSet* sensors_ = nullptr;
+  double dt_ = 0.0;
+  bool tangentNoise_ = false;
+  double dependentNoiseVariance_ = 1.0;
+  double tolerance_ = 1e-3;
+  int maxIterations_ = 2000;
+  double pmVariance_ = 1e-3;
+  double pmDecay_ = 1.0;
+  nlohmann::json resolved_;
+  State state_;
+  std::unique_ptr<AccelerationSolver> accelerations_;
+  std::unique_ptr<Kinematics> kinematics_;
+  Eigen::VectorXd seedZ_, seedZp_;  // Qs_z, Qs_ż per DOF
+  std::vector<int> channels_;       // available channels of this step, in order
+  int appliedChannels_ = 0;
+  Eigen::MatrixXd P_, Pm_, F_, plantNoise_, RQ_, hq_, hqp_, hqpp_, H_, HP_, S_, Kt_, scratch_;
+  Eigen::VectorXd Xm_, X_, dX_, v_, cov_, variance_, predicted_, innovation_, phi_, c_;
+  FilterHealth health_;
+};
+
+}  // namespace mbobs::filters

@@ -1,0 +1,16 @@
+#include "diekf_pm.hpp"
+#include "mbobs/export_plugin.hpp"
+
+namespace {
+std::unique_ptr<mbobs::Filter> create() { return std::make_unique<mbobs::filters::DiekfPm>(); }
+const mbobs::PluginDescriptor* describe() {
+  static const mbobs::PluginDescriptor descriptor{
+      mbobs::kPluginAbiVersion, mbobs::PluginKind::filter, "DIEKFpm", "1.0.0",
+      "Discrete iterated EKF on [q; q̇] with the constraints as perfect measurements "
+      "(reference DIEKF_pm, §6.6)",
+      nullptr, nullptr, &create};
+  return &descriptor;
+}
+}  // namespace
+
+MBOBS_EXPORT_PLUGIN(describe)

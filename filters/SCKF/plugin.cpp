@@ -1,0 +1,16 @@
+#include "mbobs/export_plugin.hpp"
+#include "sckf.hpp"
+
+namespace {
+std::unique_ptr<mbobs::Filter> create() { return std::make_unique<mbobs::filters::Sckf>(); }
+const mbobs::PluginDescriptor* describe() {
+  static const mbobs::PluginDescriptor descriptor{
+      mbobs::kPluginAbiVersion, mbobs::PluginKind::filter, "SCKF", "1.0.0",
+      "Smoothly constrained KF on [q; q̇] with the constraints as decaying-noise measurements "
+      "(reference §6.5)",
+      nullptr, nullptr, &create};
+  return &descriptor;
+}
+}  // namespace
+
+MBOBS_EXPORT_PLUGIN(describe)

@@ -1,0 +1,110 @@
+#pragma once
+/// SCKF: the smoothly constrained Kalman filter on the full multibody state (spec §6.5; De Geeter
+/// et al., "A smoothly constrained Kalman filter", IEEE TPAMI 19 (1997); compared in Sanjurjo et
+/// al., Nonlinear Dyn. 88 (2017)).
+///
+/// State X = [q; q̇] in all n coordinates (2n), so the covariance is 2n×2n and the DOFs sit at
+/// the independent indices (layout()). One step, from the previous estimate (q, q̇, q̈, P):
+///  1. Plant noise in full coordinates, rebuilt from R = R(q) and the per-DOF Van Loan seed Qs
+///     (spec §6.0; Qs_z,i = transition_noise_zp·Δt + transition_noise_zpp·Δt³/3, Qs_ż,i =
+///     transition_noise_zpp·Δt; the z–ż cross terms are not used, as in the reference):
+///     Q = diag(C11, C22), C11 = v·I except row and column of DOF i = R(:,i)·Qs_z,i, and C22
+///     the same with Qs_ż,i (v = dependent_noise_variance, 1 in the reference; see below).
+///  2. Forward-Euler prediction X⁻ = [q + Δt q̇; q̇ + Δt q̈], P⁻ = F P Fᵀ + Q, F = [I ΔtI; 0 I].
+///  3. If readings are available: the discrete update with H = [h_q h_q̇] at (q⁻, q̇⁻, q̈ of the
+///     previous step) on the available channels (KalmanUpdate), Rn = diag((κσ)²).
+///  4. The constraints r = [Φ(q); Φq q̇] as measurements of 0 with D = [Φq 0; (Φq q̇)_q Φq] and a
+///     fictitious noise ξ = α·D P Dᵀ that decays by e^(−β) per iteration: while ‖r‖ >
+///     constraint_tolerance and fewer than max_constraint_iterations:
+///       K = P Dᵀ (D P Dᵀ + ξ)⁻¹ (Cholesky), X ← X − K r, P ← (I − K D) P, ξ ← e^(−β) ξ,
+///     re-evaluating q̈ (matrix R), D and r at the new X. (Φq q̇)_q is
+///     Model::constraintVelocityJacobian, so the five-bar's "reference_phiq_times_qp_q_bug" model
+///     parameter reaches this filter. The estimate is X after the loop (not projected further:
+///     the constraints hold to ‖r‖ ≤ tolerance); q̈ = matrix-R accelerations at it.
+///
+/// Plant noise on the dependent coordinates — a decision (spec §6.5 step 1, §9 #21). The
+/// reference leaves 1 m² (and 1 (m/s)²) per step on the diagonal of every dependent coordinate:
+/// its DOF rows and columns are those of the tangent-space matrix R·diag(Qs)·Rᵀ, so it looks like
+/// an unfinished R·diag(Qs)·Rᵀ. That completion ("dependent_noise": "tangent") was implemented
+/// and tried: it diverges on every tested case (four-bar coupler gyro, five-bar crank encoders,
+/// both filters). The reason is structural: F ignores the dynamics and the curvature of the
+/// manifold, so F P Fᵀ is not tangent to the constraints at the new point, and the (nearly)
+/// perfect constraint measurements then remove whole directions of the DOF covariance every
+/// step (on the four-bar the z standard deviation fell from 0.087 to 1e-5 rad in 80 steps while
+/// the error stayed about 0.2 rad; the run diverged at step 158). Independent noise on the
+/// dependent coordinates absorbs that inconsistency; with it the DOF variance stays close to the
+/// 2f-state DEKF's. The identity is therefore kept as the default (it is also what produced
+/// the reference numbers), with its size exposed as "dependent_noise_variance".
+/// Caveat measured here: with v = 1 the SCKF loses track in about 45 % of the noise realisations of
+/// the four-bar coupler-gyro case (9 of seeds 1..20, including the protocol's seed 10): it becomes
+/// overconfident in θ, and where ∂ω_coupler/∂θ̇ crosses zero (the gyro says nothing about θ̇)
+/// its single linearisation at the prediction picks the wrong sign and θ̇ flips. The runs that
+/// keep track match spec §10.3 (z 0.038, ż 0.065, z̈ 0.46 vs 0.040, 0.070, 0.48). With
+/// "dependent_noise_variance": 0.3 all 20 seeds keep track (z 0.039, ż 0.053, z̈ 0.46): the
+/// documented working set. DIEKFpm (same noise, iterated joint update) does not show the flip.
+///
+/// Parameters (JSON object; unknown keys are rejected):
+///  - the NoiseParameters keys: init_var_z (P0 of every position coordinate, points included, as
+///    the reference), init_var_zp (P0 of every velocity), transition_noise_zp,
+///    transition_noise_zpp (the Van Loan seed); init_var_zpp and transition_noise_z are accepted
+///    and unused. Defaults per model: spec §6.16 (five-bar: transition_noise_zpp = 15.27).
+///  - "dependent_noise" ("diagonal" | "tangent", "diagonal"): "diagonal" is the reference matrix
+///    above; "tangent" is C11 = R·diag(Qs_z)·Rᵀ, C22 = R·diag(Qs_ż)·Rᵀ (kept for study only:
+///    it diverges, see above).
+///  - "dependent_noise_variance" (≥ 0, 1): v, per step, in the squared units of the dependent
+///    coordinates (m² and (m/s)² for the linkages); only with "diagonal".
+///  - "constraint_tolerance" (> 0, 1e-3): on ‖[Φ; Φq q̇]‖₂ (MAX_ERR).
+///  - "max_constraint_iterations" (≥ 1, 5): MAX_ITERS; a step that ends with ‖r‖ above the
+///    tolerance counts one FilterHealth::nonConvergedIterations (the reference warns).
+///  - "constraint_noise_ratio" (> 0, 0.1): α of ξ = α·D P Dᵀ.
+///  - "constraint_noise_decay" (≥ 0, 10): β of ξ ← e^(−β)·ξ.
+#include <memory>
+
+#include "kalman_update.hpp"
+#include "mbobs/dynamics.hpp"
+#include "mbobs/filter.hpp"
+#include "mbobs/kinematics.hpp"
+#include "noise_parameters.hpp"
+
+namespace mbobs::filters {
+
+class Sckf final : public Filter {
+public:
+  std::string name() const override { return "SCKF"; }
+  void initialize(const FilterSetup& setup) override;
+  void step(const Measurement& measurement) override;
+  const State& estimate() const override { return state_; }
+  const Eigen::MatrixXd& covariance() const override { return P_; }
+  CovarianceLayout layout() const override;
+  nlohmann::json resolvedParameters() const override { return resolved_; }
+  FilterHealth health() const override { return health_; }
+  Eigen::VectorXd lastInnovation() const override {
+    return appliedLastStep_ ? Eigen::VectorXd(update_->appliedInnovation()) : Eigen::VectorXd();
+  }
+
+private:
+  void buildPlantNoise();
+  void evaluateConstraints();
+
+  const Model* model_ = nullptr;
+  const SensorSet* sensors_ = nullptr;
+  double dt_ = 0.0;
+  bool tangentNoise_ = false;
+  double dependentNoiseVariance_ = 1.0;
+  double tolerance_ = 1e-3;
+  int maxIterations_ = 5;
+  bool appliedLastStep_ = false;  // whether the last step applied any reading
+  double noiseRatio_ = 0.1;
+  double noiseDecay_ = 10.0;
+  nlohmann::json resolved_;
+  State state_;
+  std::unique_ptr<AccelerationSolver> accelerations_;
+  std::unique_ptr<Kinematics> kinematics_;
+  std::unique_ptr<KalmanUpdate> update_;
+  Eigen::VectorXd seedZ_, seedZp_;  // Qs_z, Qs_ż per DOF
+  Eigen::MatrixXd P_, F_, plantNoise_, RQ_, H_, hqpp_, D_, DP_, S_, xi_, Kt_, scratch_;
+  Eigen::VectorXd variance_, predicted_, innovation_, dx_, r_;
+  FilterHealth health_;
+};
+
+}  // namespace mbobs::filters
