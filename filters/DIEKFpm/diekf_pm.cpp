@@ -13,6 +13,10 @@ void DiekfPm::initialize(const FilterSetup& setup) {
   model_ = setup.model;
   sensors_ = setup.sensors;
   dt_ = setup.dt;
+  if (model_->hasDrivingConstraints())
+    throw InputError("filter 'DIEKFpm': model '" + model_->name() +
+                     "' has driving constraints Φ(q) = b(t), which this filter does not support "
+                     "(its constraint measurements are Φ(q) = 0 and Φq q̇ = 0, spec §6.0)");
   JsonReader reader(setup.parameters, "filter 'DIEKFpm' parameters");
   const auto noise =
       NoiseParameters::read(reader, NoiseParameters::defaultsFor("DIEKFpm", model_->name()));

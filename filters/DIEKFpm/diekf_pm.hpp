@@ -41,6 +41,9 @@
 /// gyro, seeds 1..5, z 0.0429 against spec §10.3's 0.0425), and its size is
 /// "dependent_noise_variance".
 ///
+/// Scleronomic constraints only (as the reference): initialize() throws InputError for a model
+/// with driving constraints Φ(q) = b(t).
+///
 /// Parameters (JSON object; unknown keys are rejected):
 ///  - the NoiseParameters keys: init_var_z (P0 of every position coordinate, points included, as
 ///    the reference), init_var_zp (P0 of every velocity), transition_noise_zp,

@@ -12,6 +12,10 @@ void Sckf::initialize(const FilterSetup& setup) {
   model_ = setup.model;
   sensors_ = setup.sensors;
   dt_ = setup.dt;
+  if (model_->hasDrivingConstraints())
+    throw InputError("filter 'SCKF': model '" + model_->name() +
+                     "' has driving constraints Φ(q) = b(t), which this filter does not support "
+                     "(its constraint measurements are Φ(q) = 0 and Φq q̇ = 0, spec §6.0)");
   JsonReader reader(setup.parameters, "filter 'SCKF' parameters");
   const auto noise = NoiseParameters::read(reader, NoiseParameters::defaultsFor("SCKF", model_->name()));
   const std::string dependentNoise = reader.string("dependent_noise", "diagonal");

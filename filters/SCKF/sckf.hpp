@@ -43,6 +43,9 @@
 /// "dependent_noise_variance": 0.3 all 20 seeds keep track (z 0.039, ż 0.053, z̈ 0.46): the
 /// documented working set. DIEKFpm (same noise, iterated joint update) does not show the flip.
 ///
+/// Scleronomic constraints only (as the reference): initialize() throws InputError for a model
+/// with driving constraints Φ(q) = b(t).
+///
 /// Parameters (JSON object; unknown keys are rejected):
 ///  - the NoiseParameters keys: init_var_z (P0 of every position coordinate, points included, as
 ///    the reference), init_var_zp (P0 of every velocity), transition_noise_zp,
