@@ -41,6 +41,22 @@ struct PlanarBody {
   int angleIndex = -1;
 };
 
+/// The entries of an r×c matrix that may be non-zero, as (row[k], col[k]) pairs (0-based, no
+/// pair twice). A sparse evaluation fills one value per entry, in this order.
+struct MBOBS_VISIBLE SparsityPattern {
+  int rows = 0;
+  int cols = 0;
+  std::vector<int> row, col;
+
+  std::size_t size() const { return row.size(); }
+  void add(int r, int c) {
+    row.push_back(r);
+    col.push_back(c);
+  }
+  /// Every entry, column by column.
+  static SparsityPattern dense(int rows, int cols);
+};
+
 class MBOBS_VISIBLE Model {
 public:
   virtual ~Model();
@@ -113,6 +129,36 @@ public:
   /// A modified copy with the given errors applied (the filter's "bad model", spec §5.1).
   /// Throws InputError for an error kind the model does not have.
   virtual std::unique_ptr<Model> withErrors(const ModelErrors& errors) const = 0;
+
+  // --- Optional sparse structure (large models; see docs/engine.md, "Sparse path") ----------
+  // A formulation on the sparse path assembles Φq, Φ̇q(q, v), M, K and C on fixed patterns.
+  // Nothing here is required: the patterns default to every entry and the values to the dense
+  // methods above, so every model works on the sparse path unchanged (at dense cost). A large
+  // model overrides all of them and returns true from hasSparseStructure().
+
+  /// Whether the model overrides the pattern and value methods below. Formulations and
+  /// kinematics that see false evaluate the dense methods (into their own workspaces, so that
+  /// still allocates nothing per step) and pick the pattern entries from them.
+  virtual bool hasSparseStructure() const { return false; }
+  /// Entries of Φq (m×n) that may be non-zero at some q, every branch of a switching
+  /// constraint included. Φ̇q(q, v) has its non-zeros within the same pattern. Default: dense.
+  virtual SparsityPattern constraintJacobianPattern() const;
+  /// Entries of M(q) (n×n), listed in both triangles. Default: dense.
+  virtual SparsityPattern massMatrixPattern() const;
+  /// Entries of K and C (n×n, one pattern for both), listed in both triangles. Default: dense.
+  virtual SparsityPattern forceJacobianPattern() const;
+  /// Φq(q) on constraintJacobianPattern(), one value per entry in pattern order.
+  /// The defaults of these four value methods evaluate the dense method into a temporary
+  /// (allocating); a model with hasSparseStructure() overrides them without allocation.
+  virtual void constraintJacobianValues(ConstVectorRef q, VectorRef values) const;
+  /// Φ̇q(q, v) on constraintJacobianPattern().
+  virtual void constraintJacobianDotValues(ConstVectorRef q, ConstVectorRef v,
+                                           VectorRef values) const;
+  /// M(q) on massMatrixPattern().
+  virtual void massMatrixValues(ConstVectorRef q, VectorRef values) const;
+  /// K and C on forceJacobianPattern().
+  virtual void forceJacobianValues(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef kValues,
+                                   VectorRef cValues) const;
 
 protected:
   /// Call once the independent indices are known (from the derived constructor).
