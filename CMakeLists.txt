@@ -34,6 +34,23 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
 find_package(CLI11 REQUIRED)
+# SuiteSparse 5.12 (Debian 12) ships no CMake config and no pkg-config file for its libraries:
+# find them by hand and wrap each in an imported target. CHOLMOD factorizes ALI3-P's tangent
+# matrix on the sparse path, KLU the dependent block of the constraint Jacobian.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_path(KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(KLU_LIBRARY klu REQUIRED)
+if(NOT TARGET SuiteSparse::CHOLMOD)
+  add_library(SuiteSparse::CHOLMOD UNKNOWN IMPORTED)
+  set_target_properties(SuiteSparse::CHOLMOD PROPERTIES
+    IMPORTED_LOCATION ${CHOLMOD_LIBRARY} INTERFACE_INCLUDE_DIRECTORIES ${CHOLMOD_INCLUDE_DIR})
+endif()
+if(NOT TARGET SuiteSparse::KLU)
+  add_library(SuiteSparse::KLU UNKNOWN IMPORTED)
+  set_target_properties(SuiteSparse::KLU PROPERTIES
+    IMPORTED_LOCATION ${KLU_LIBRARY} INTERFACE_INCLUDE_DIRECTORIES ${KLU_INCLUDE_DIR})
+endif()
 
 add_library(mbobs_warnings INTERFACE)
 target_compile_options(mbobs_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow

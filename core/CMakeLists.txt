@@ -8,7 +8,8 @@ target_include_directories(mbobs_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(mbobs_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE mbobs_warnings Boost::headers Boost::filesystem ${CMAKE_DL_LIBS})
+  PRIVATE mbobs_warnings Boost::headers Boost::filesystem SuiteSparse::CHOLMOD SuiteSparse::KLU
+          ${CMAKE_DL_LIBS})
 target_compile_definitions(mbobs_core PRIVATE
   MBOBS_BUILD_PLUGIN_DIR="${MBOBS_PLUGIN_OUTPUT_DIR}"
   MBOBS_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${MBOBS_PLUGIN_INSTALL_DIR}")

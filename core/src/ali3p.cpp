@@ -141,7 +141,10 @@ private:
 
 }  // namespace
 
+std::unique_ptr<TimeStepper> makeAli3pSparse(const Model& model, Ali3pOptions options);  // ali3p_sparse.cpp
+
 std::unique_ptr<TimeStepper> makeAli3p(const Model& model, Ali3pOptions options) {
+  if (usesSparsePath(model, options.linearSolver)) return makeAli3pSparse(model, options);
   return std::make_unique<Ali3p>(model, options);
 }
 

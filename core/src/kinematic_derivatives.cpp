@@ -1,10 +1,11 @@
 #include "mbobs/index_ops.hpp"
 #include "mbobs/kinematic_derivatives.hpp"
+#include "sparse_evaluation.hpp"
 
 namespace mbobs {
 
-KinematicDerivatives::KinematicDerivatives(const Model& model)
-    : model_(model), kinematics_(model) {
+KinematicDerivatives::KinematicDerivatives(const Model& model, PositionSolverOptions options)
+    : model_(model), kinematics_(model, options) {
   const int n = model.coordinateCount();
   const int m = model.constraintCount();
   const int f = model.dofCount();
@@ -22,12 +23,17 @@ KinematicDerivatives::KinematicDerivatives(const Model& model)
   zpp_.resize(f);
   work_n_.resize(n);
   work_m_.resize(m);
+  if (kinematics_.usesSparsePath()) {
+    sparse_ = std::make_unique<detail::SparseEvaluation>(model);
+    dotValues_.resize(static_cast<Eigen::Index>(sparse_->jacobianPattern().size()));
+  }
 }
 
 KinematicDerivatives::~KinematicDerivatives() = default;
 
 void KinematicDerivatives::compute(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp,
                                    double t) {
+  velocityLevelOnly_ = false;
   kinematics_.setTime(t);
   kinematics_.setConfiguration(q);
   const auto& R = kinematics_.R();
@@ -63,6 +69,26 @@ void KinematicDerivatives::compute(ConstVectorRef q, ConstVectorRef qp, ConstVec
   }
 }
 
+void KinematicDerivatives::computeVelocityLevel(ConstVectorRef q, ConstVectorRef qp, double t) {
+  velocityLevelOnly_ = true;
+  kinematics_.setTime(t);
+  kinematics_.setConfiguration(q);
+  const auto& R = kinematics_.R();
+  // ∂q̇/∂z = −S Φ̇q R, as in compute()
+  if (sparse_) {
+    sparse_->jacobianDot(q, qp, dotValues_);
+    work_mf_.setZero();
+    const auto& p = sparse_->jacobianPattern();
+    for (std::size_t k = 0; k < p.size(); ++k)
+      work_mf_.row(p.row[k]) += dotValues_[static_cast<Eigen::Index>(k)] * R.row(p.col[k]);
+  } else {
+    model_.constraintJacobianDot(q, qp, phiqDot_);
+    work_mf_.noalias() = phiqDot_ * R;
+  }
+  kinematics_.applySToColumns(work_mf_, dqpDz_);
+  dqpDz_ = -dqpDz_;
+}
+
 void KinematicDerivatives::rColumnJacobian(int i, MatrixRef out) {
   model_.constraintJacobianDot(kinematics_.configuration(), kinematics_.R().col(i), work_mn_);
   kinematics_.applySToColumns(work_mn_, out);
@@ -75,9 +101,9 @@ void KinematicDerivatives::independentJacobians(ConstMatrixRef hq, ConstMatrixRe
   const auto& R = kinematics_.R();
   hz.noalias() = hq * R;
   hz.noalias() += hqp * dqpDz_;
-  hz.noalias() += hqpp * dqppDz_;
+  if (!velocityLevelOnly_) hz.noalias() += hqpp * dqppDz_;
   hzp.noalias() = hqp * R;
-  hzp.noalias() += hqpp * dqppDzp_;
+  if (!velocityLevelOnly_) hzp.noalias() += hqpp * dqppDzp_;
   hzpp.noalias() = hqpp * R;
 }
 

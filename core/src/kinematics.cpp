@@ -5,11 +5,22 @@
 
 #include <Eigen/LU>
 
+#include "sparse_evaluation.hpp"
+#include "sparse_lu.hpp"
+
 namespace mbobs {
 
 struct Kinematics::Factorization {
   explicit Factorization(Eigen::Index m) : lu(m) {}
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+
+  // The sparse path (all null / empty on the dense path): Φq on the model's pattern, and for
+  // each of its entries the slot of Φd it fills or the column of Φi it belongs to.
+  std::unique_ptr<detail::SparseEvaluation> evaluation;
+  std::unique_ptr<detail::SparseLu> dependent;
+  Eigen::VectorXd jacobian;
+  std::vector<int> dependentSlot, independentColumn;
+  mutable bool denseJacobianStale = true;
 };
 
 Kinematics::Kinematics(const Model& model, PositionSolverOptions options)
@@ -33,7 +44,81 @@ Kinematics::Kinematics(const Model& model, PositionSolverOptions options)
   b_ = Eigen::VectorXd::Zero(m);
   bDot_ = Eigen::VectorXd::Zero(m);
   bDdot_ = Eigen::VectorXd::Zero(m);
-  lu_ = std::make_unique<Factorization>(m);
+  if (mbobs::usesSparsePath(model, options_.linearSolver)) {
+    lu_ = std::make_unique<Factorization>(0);
+    auto& sp = *lu_;
+    sp.evaluation = std::make_unique<detail::SparseEvaluation>(model);
+    const auto& pattern = sp.evaluation->jacobianPattern();
+    sp.jacobian = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(pattern.size()));
+    std::vector<int> position(static_cast<std::size_t>(n), -1);  // column of q → column of Φd or Φi
+    std::vector<bool> independent(static_cast<std::size_t>(n), false);
+    const auto& dep = model.dependentIndices();
+    const auto& ind = model.independentIndices();
+    for (std::size_t k = 0; k < dep.size(); ++k) position[static_cast<std::size_t>(dep[k])] = static_cast<int>(k);
+    for (std::size_t k = 0; k < ind.size(); ++k) {
+      position[static_cast<std::size_t>(ind[k])] = static_cast<int>(k);
+      independent[static_cast<std::size_t>(ind[k])] = true;
+    }
+    std::vector<std::pair<int, int>> entries;
+    for (std::size_t k = 0; k < pattern.size(); ++k)
+      if (!independent[static_cast<std::size_t>(pattern.col[k])])
+        entries.emplace_back(pattern.row[k], position[static_cast<std::size_t>(pattern.col[k])]);
+    sp.dependent = std::make_unique<detail::SparseLu>(m, entries);
+    sp.dependentSlot.assign(pattern.size(), -1);
+    sp.independentColumn.assign(pattern.size(), -1);
+    for (std::size_t k = 0; k < pattern.size(); ++k) {
+      const auto col = static_cast<std::size_t>(pattern.col[k]);
+      if (independent[col])
+        sp.independentColumn[k] = position[col];
+      else
+        sp.dependentSlot[k] = sp.dependent->slot(pattern.row[k], position[col]);
+    }
+    phiDependent_.resize(0, 0);
+    // A first factorization now, at the initial guess, so that KLU allocates its factors here
+    // and not in the first step (a singular guess just leaves that to the first step).
+    try {
+      evaluateJacobian(model.initialPositionGuess());
+      factorize();
+    } catch (const NumericalError&) {
+    }
+  } else {
+    lu_ = std::make_unique<Factorization>(m);
+  }
+}
+
+bool Kinematics::usesSparsePath() const { return lu_->dependent != nullptr; }
+
+long Kinematics::fullFactorizations() const {
+  return lu_->dependent ? lu_->dependent->fullFactorizations() : 0;
+}
+
+const Eigen::MatrixXd& Kinematics::constraintJacobian() const {
+  if (lu_->dependent && lu_->denseJacobianStale) {
+    const auto& pattern = lu_->evaluation->jacobianPattern();
+    phiq_.setZero();
+    for (std::size_t k = 0; k < pattern.size(); ++k)
+      phiq_(pattern.row[k], pattern.col[k]) = lu_->jacobian[static_cast<Eigen::Index>(k)];
+    lu_->denseJacobianStale = false;
+  }
+  return phiq_;
+}
+
+void Kinematics::evaluateJacobian(ConstVectorRef q) {
+  if (lu_->dependent) {
+    lu_->evaluation->jacobian(q, lu_->jacobian);
+    lu_->denseJacobianStale = true;
+  } else {
+    model_.constraintJacobian(q, phiq_);
+  }
+}
+
+void Kinematics::solveDependent(ConstVectorRef rhs, Eigen::VectorXd& out) {
+  if (lu_->dependent) {
+    out = rhs;
+    lu_->dependent->solve(out.data());
+  } else {
+    out.noalias() = lu_->lu.solve(rhs);
+  }
 }
 
 Kinematics::~Kinematics() = default;
@@ -44,6 +129,31 @@ void Kinematics::setTime(double t) {
 }
 
 void Kinematics::factorize() {
+  if (lu_->dependent) {
+    auto& sp = *lu_;
+    double* values = sp.dependent->values();
+    phiIndependent_.setZero();
+    bool finite = true;
+    for (Eigen::Index k = 0; k < sp.jacobian.size(); ++k) {
+      const double v = sp.jacobian[k];
+      finite = finite && std::isfinite(v);
+      const auto e = static_cast<std::size_t>(k);
+      if (sp.dependentSlot[e] >= 0)
+        values[sp.dependentSlot[e]] = v;
+      else
+        phiIndependent_(sp.evaluation->jacobianPattern().row[e], sp.independentColumn[e]) = v;
+    }
+    if (finite) {
+      try {
+        sp.dependent->factorize();
+        return;
+      } catch (const NumericalError&) {
+      }
+    }
+    throw NumericalError("model '" + model_.name() +
+                         "': the dependent block of the constraint Jacobian is singular "
+                         "(a singular configuration or a NaN state)");
+  }
   const auto& dep = model_.dependentIndices();
   const auto& ind = model_.independentIndices();
   gatherColumns(phiq_, dep, phiDependent_);
@@ -61,13 +171,13 @@ void Kinematics::factorize() {
 
 void Kinematics::setConfiguration(ConstVectorRef q) {
   q_ = q;
-  model_.constraintJacobian(q_, phiq_);
+  evaluateJacobian(q_);
   factorize();
   const auto& dep = model_.dependentIndices();
   const auto& ind = model_.independentIndices();
   for (int i = 0; i < model_.dofCount(); ++i) {
     rhs_ = -phiIndependent_.col(i);
-    delta_.noalias() = lu_->lu.solve(rhs_);
+    solveDependent(rhs_, delta_);
     R_.col(i).setZero();
     scatter(delta_, dep, R_.col(i));
     R_(ind[static_cast<std::size_t>(i)], i) = 1.0;
@@ -81,9 +191,10 @@ PositionSolveReport Kinematics::solvePosition(VectorRef q) {
   phi_ -= b_;
   report.residualNorm = phi_.norm();
   while (!(report.residualNorm <= options_.tolerance) && report.iterations < options_.maxIterations) {
-    model_.constraintJacobian(q, phiq_);
+    evaluateJacobian(q);
     factorize();
-    delta_.noalias() = lu_->lu.solve(-phi_);
+    rhs_ = -phi_;
+    solveDependent(rhs_, delta_);
     scatterAdd(delta_, dep, q);
     model_.constraints(q, phi_);
     phi_ -= b_;
@@ -98,7 +209,7 @@ PositionSolveReport Kinematics::solvePosition(VectorRef q) {
 void Kinematics::solveVelocity(ConstVectorRef zp, VectorRef qp) {
   rhs_.noalias() = -phiIndependent_ * zp;
   rhs_ += bDot_;
-  delta_.noalias() = lu_->lu.solve(rhs_);
+  solveDependent(rhs_, delta_);
   scatter(delta_, model_.dependentIndices(), qp);
   scatter(zp, model_.independentIndices(), qp);
 }
@@ -108,19 +219,24 @@ void Kinematics::solveAcceleration(ConstVectorRef qp, ConstVectorRef zpp, Vector
   rhs_.noalias() = -phiIndependent_ * zpp;
   rhs_ -= velocityTerm_;
   rhs_ += bDdot_;
-  delta_.noalias() = lu_->lu.solve(rhs_);
+  solveDependent(rhs_, delta_);
   scatter(delta_, model_.dependentIndices(), qpp);
   scatter(zpp, model_.independentIndices(), qpp);
 }
 
 void Kinematics::applyS(ConstVectorRef c, VectorRef out) {
-  delta_.noalias() = lu_->lu.solve(c);
+  solveDependent(c, delta_);
   scatter(delta_, model_.dependentIndices(), out);
   fill(model_.independentIndices(), 0.0, out);
 }
 
 void Kinematics::applySTranspose(ConstVectorRef w, VectorRef out) {
   gather(w, model_.dependentIndices(), rhs_);
+  if (lu_->dependent) {
+    lu_->dependent->solveTransposed(rhs_.data());
+    out = rhs_;
+    return;
+  }
   // P Φd = L U, so Φdᵀ x = w is Uᵀ Lᵀ (P x) = w: two triangular solves in place, then Pᵀ.
   // (Eigen's transpose().solve() allocates a temporary.)
   const auto& lu = lu_->lu.matrixLU();
@@ -132,7 +248,7 @@ void Kinematics::applySTranspose(ConstVectorRef w, VectorRef out) {
 void Kinematics::applySToColumns(ConstMatrixRef c, MatrixRef out) {
   for (Eigen::Index j = 0; j < c.cols(); ++j) {
     rhs_ = c.col(j);
-    delta_.noalias() = lu_->lu.solve(rhs_);
+    solveDependent(rhs_, delta_);
     auto column = out.col(j);
     scatter(delta_, model_.dependentIndices(), column);
     fill(model_.independentIndices(), 0.0, column);

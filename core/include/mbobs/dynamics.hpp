@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "mbobs/linear_solver.hpp"
 #include "mbobs/model.hpp"
 #include "mbobs/state.hpp"
 
@@ -89,6 +90,11 @@ struct Ali3pOptions {
   /// first step takes the q̈ passed to step() instead, which keeps the trapezoidal rule's second
   /// order.
   bool startFromGivenAcceleration = false;
+  /// Linear algebra of the tangent matrix: dense LU, sparse Cholesky (CHOLMOD) on the model's
+  /// sparsity patterns, or automatic (sparse for a model with a sparse structure and at least
+  /// kSparseCoordinateThreshold coordinates, so dense on the linkages). JSON "linear_solver":
+  /// "dense" | "sparse" | "auto".
+  LinearSolverChoice linearSolver = LinearSolverChoice::automatic;
 };
 /// Index-3 augmented Lagrangian with the trapezoidal rule, Newton–Raphson and mass-orthogonal
 /// projections of velocities and accelerations (ALI3-P, spec §3.5). Ignores the q̈ passed to
@@ -96,8 +102,9 @@ struct Ali3pOptions {
 /// q̈ passed to the first step with startFromGivenAcceleration).
 MBOBS_VISIBLE std::unique_ptr<TimeStepper> makeAli3p(const Model& model, Ali3pOptions options = {});
 
-/// Named formulations for the command line and experiment files: "ali3p", "matrixr"
-/// (matrix R + trapezoidal), "matrixr-euler", "lagrange-baumgarte" (+ trapezoidal).
+/// Named formulations for the command line and experiment files: "ali3p" (the linear solver
+/// chosen automatically: dense on the linkages), "ali3p-dense", "ali3p-sparse" (forced),
+/// "matrixr" (matrix R + trapezoidal), "matrixr-euler", "lagrange-baumgarte" (+ trapezoidal).
 /// Throws InputError listing the names for an unknown one.
 MBOBS_VISIBLE std::unique_ptr<TimeStepper> makeFormulation(const Model& model,
                                                            const std::string& name);

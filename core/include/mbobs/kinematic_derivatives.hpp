@@ -5,6 +5,8 @@
 ///   ∂q̇/∂z = −S Φ̇q R,   ∂q̈/∂ż = S c_q̇ R,   ∂q̈/∂z_i = R_{z,i} z̈ + ∂(Sc)/∂q R_i + S c_q̇ ∂q̇/∂z_i
 /// with c = −Φ̇q q̇, c_q̇ = −2 Φ̇q, R_{z,i} = −S Φ̇q(q, R_i) R and ∂(Sc)/∂q = S(c_q − Φ̇q(q, Sc)).
 /// A workspace: sized once per model, no allocation in compute().
+#include <memory>
+
 #include <Eigen/Core>
 
 #include "mbobs/kinematics.hpp"
@@ -12,14 +14,26 @@
 
 namespace mbobs {
 
+namespace detail {
+class SparseEvaluation;
+}
+
 class MBOBS_VISIBLE KinematicDerivatives {
 public:
-  explicit KinematicDerivatives(const Model& model);
+  /// `options` are those of the kinematics inside (they choose dense or sparse Φd).
+  explicit KinematicDerivatives(const Model& model, PositionSolverOptions options = {});
   ~KinematicDerivatives();
 
   /// Evaluate everything at (q, q̇, q̈) and time t (which matters only for driving
   /// constraints); q̈'s independent entries are the z̈ held fixed.
   void compute(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, double t = 0.0);
+
+  /// Only R and ∂q̇/∂z at (q, q̇): what the sensor Jacobians need when no sensor depends on q̈
+  /// (SensorSet::dependsOnAcceleration() false). Costs f + f solves with Φd and one Φ̇q·R
+  /// (sparse on the sparse path) instead of compute()'s n + 2f solves and n×n products. Until
+  /// the next compute(), independentJacobians() leaves out the ∂q̈ terms (they are multiplied
+  /// by hq̈ = 0) and the acceleration accessors are not valid.
+  void computeVelocityLevel(ConstVectorRef q, ConstVectorRef qp, double t = 0.0);
 
   const Eigen::MatrixXd& R() const { return kinematics_.R(); }  ///< n×f
   const Eigen::MatrixXd& velocityByPosition() const { return dqpDz_; }        ///< ∂q̇/∂z, n×f
@@ -38,6 +52,9 @@ public:
 private:
   const Model& model_;
   Kinematics kinematics_;
+  std::unique_ptr<detail::SparseEvaluation> sparse_;  ///< on the sparse path: Φ̇q on its pattern
+  Eigen::VectorXd dotValues_;
+  bool velocityLevelOnly_ = false;
   Eigen::MatrixXd phiqDot_;      // Φ̇q(q, q̇), m×n
   Eigen::MatrixXd work_mn_;      // m×n scratch
   Eigen::MatrixXd work_mf_;      // m×f scratch

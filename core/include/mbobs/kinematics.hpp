@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "mbobs/linear_solver.hpp"
 #include "mbobs/model.hpp"
 
 namespace mbobs {
@@ -20,6 +21,11 @@ namespace mbobs {
 struct PositionSolverOptions {
   double tolerance = 1e-13;  ///< on ‖Φ‖₂ (units of the constraints, here m²)
   int maxIterations = 1000;
+  /// Factorization of Φd: dense LU with partial pivoting, or on the sparse path KLU on the
+  /// model's Jacobian pattern (a symbolic analysis once, numeric refactorizations after; see
+  /// core/src/sparse_lu.hpp). Automatic: sparse for a model with a sparse structure and at least
+  /// kSparseCoordinateThreshold coordinates.
+  LinearSolverChoice linearSolver = LinearSolverChoice::automatic;
 };
 
 struct PositionSolveReport {
@@ -68,17 +74,24 @@ public:
   /// R (n×f) at the current configuration: its columns span the null space of Φq,
   /// R(independent, :) = I.
   const Eigen::MatrixXd& R() const { return R_; }
-  /// Φq (m×n) at the current configuration.
-  const Eigen::MatrixXd& constraintJacobian() const { return phiq_; }
+  /// Φq (m×n) at the current configuration (on the sparse path assembled on first use).
+  const Eigen::MatrixXd& constraintJacobian() const;
+  /// Whether Φd is factorized on the sparse path.
+  bool usesSparsePath() const;
+  /// Sparse path: full factorizations with pivoting so far (the rest were refactorizations).
+  long fullFactorizations() const;
   const Eigen::VectorXd& configuration() const { return q_; }
 
 private:
   void factorize();
+  void evaluateJacobian(ConstVectorRef q);
+  /// out = Φd⁻¹ rhs with the current factorization (out may be rhs).
+  void solveDependent(ConstVectorRef rhs, Eigen::VectorXd& out);
   const Model& model_;
   PositionSolverOptions options_;
   Eigen::VectorXd q_;
   Eigen::VectorXd phi_;
-  Eigen::MatrixXd phiq_;
+  mutable Eigen::MatrixXd phiq_;
   Eigen::MatrixXd phiDependent_;
   Eigen::MatrixXd phiIndependent_;
   Eigen::MatrixXd R_;

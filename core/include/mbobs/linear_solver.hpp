@@ -1,9 +1,12 @@
 #pragma once
 /// The seam between formulations and linear algebra: a square system factorized once and
 /// solved many times. The dense path (LU with partial pivoting, as the reference's MATLAB `\`)
-/// serves the linkages; a sparse CHOLMOD path plugs in here for the vehicle.
+/// serves the linkages; the sparse path (a symmetric positive definite matrix on a fixed pattern,
+/// Cholesky by CHOLMOD) serves large models.
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "mbobs/model.hpp"
 
@@ -19,7 +22,62 @@ public:
   virtual void solve(ConstVectorRef b, VectorRef x) const = 0;
 };
 
+/// Which linear algebra ALI3-P (tangent matrix) and the kinematics (dependent block Φd of the
+/// constraint Jacobian) use: dense LU, the sparse path (CHOLMOD for the tangent matrix, KLU for
+/// Φd), or automatic. Experiment files spell them "dense", "sparse", "auto".
+enum class LinearSolverChoice { dense, sparse, automatic };
+
+/// Automatic choice: the sparse path for a model that provides its sparse structure
+/// (Model::hasSparseStructure) and has at least this many coordinates; dense otherwise (so
+/// always dense on the linkages, whose sparse structure is the dense default). Measured by
+/// bench_scaling (docs/performance.md): on both chains one ALI3-P step and one errorEKF step
+/// cost the same on both paths at n = 5–6 (N = 2) and the sparse path is faster from n = 9 on.
+inline constexpr int kSparseCoordinateThreshold = 9;
+
+/// Whether `choice` means the sparse path for `model`.
+MBOBS_VISIBLE bool usesSparsePath(const Model& model, LinearSolverChoice choice);
+/// "dense" | "sparse" | "auto"; throws InputError listing them for anything else.
+MBOBS_VISIBLE LinearSolverChoice parseLinearSolverChoice(const std::string& name);
+MBOBS_VISIBLE std::string linearSolverChoiceName(LinearSolverChoice choice);
+
 /// Dense LU with partial pivoting, storage for size n allocated once here.
 MBOBS_VISIBLE std::unique_ptr<LinearSolver> makeDenseLu(int n);
+
+/// A sparse symmetric positive definite matrix on a fixed pattern, factorized by Cholesky.
+/// Construction does the symbolic work once: the fill-reducing ordering and the structure of
+/// the factor. Then, for every new set of values: write them into values() (one per stored
+/// entry, see slot()), factorize() (numeric only) and solve() as often as needed.
+class MBOBS_VISIBLE SparseSpdSolver {
+public:
+  virtual ~SparseSpdSolver();
+  virtual std::string name() const = 0;
+  virtual int size() const = 0;
+  /// Number of stored entries (one triangle, the diagonal included).
+  virtual int entryCount() const = 0;
+  /// Position in values() of entry (i, j), the same as of (j, i); −1 if not in the pattern.
+  virtual int slot(int i, int j) const = 0;
+  /// The entry values (entryCount()), to be filled before factorize().
+  virtual double* values() = 0;
+  /// Numeric factorization of the current values. Throws NumericalError if the matrix is not
+  /// positive definite.
+  virtual void factorize() = 0;
+  /// x = A⁻¹ b with the last factorization; x and b may alias.
+  virtual void solve(ConstVectorRef b, VectorRef x) = 0;
+
+  struct Statistics {
+    bool supernodal = false;   ///< supernodal LLᵀ (else simplicial LDLᵀ)
+    double factorEntries = 0;  ///< non-zeros of the factor
+    double flops = 0;          ///< floating-point operations of one numeric factorization
+  };
+  virtual Statistics statistics() const = 0;
+};
+
+/// CHOLMOD (SuiteSparse) on the symmetric pattern given by `entries` ((row, col) pairs of an
+/// n×n matrix, either triangle or both, repeats allowed; the diagonal is always included).
+/// The fill-reducing ordering (AMD, or METIS where CHOLMOD prefers it) is computed once here
+/// and applied by this object, so that the numeric factorization runs on a matrix stored
+/// already permuted and copies nothing; CHOLMOD chooses supernodal or simplicial.
+MBOBS_VISIBLE std::unique_ptr<SparseSpdSolver> makeCholmodSolver(
+    int n, const std::vector<std::pair<int, int>>& entries);
 
 }  // namespace mbobs

@@ -1,0 +1,46 @@
+#pragma once
+// Evaluation of a model's Φq, Φ̇q(q, v), M, K and C on fixed sparsity patterns, for the sparse
+// path. A model with hasSparseStructure() fills the values itself; for any other model the
+// dense methods are evaluated into workspaces held here and the pattern entries picked, so
+// neither allocates per call. Also the sparse products the formulations need.
+#include <Eigen/Core>
+
+#include "mbobs/model.hpp"
+
+namespace mbobs::detail {
+
+class SparseEvaluation {
+public:
+  explicit SparseEvaluation(const Model& model);
+
+  const SparsityPattern& jacobianPattern() const { return jacobian_; }
+  const SparsityPattern& massPattern() const { return mass_; }
+  const SparsityPattern& forcePattern() const { return force_; }
+
+  void jacobian(ConstVectorRef q, VectorRef values);
+  void jacobianDot(ConstVectorRef q, ConstVectorRef v, VectorRef values);
+  void massMatrix(ConstVectorRef q, VectorRef values);
+  void forceJacobians(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef k, VectorRef c);
+
+private:
+  const Model& model_;
+  bool native_;
+  SparsityPattern jacobian_, mass_, force_;
+  Eigen::MatrixXd denseMN_, denseNN_, denseNN2_;
+};
+
+/// y += scale·A x for A (pattern, values).
+inline void multiplyAdd(const SparsityPattern& p, const Eigen::VectorXd& values, ConstVectorRef x,
+                        double scale, VectorRef y) {
+  for (std::size_t k = 0; k < p.size(); ++k)
+    y[p.row[k]] += scale * values[static_cast<Eigen::Index>(k)] * x[p.col[k]];
+}
+
+/// y += scale·Aᵀ x.
+inline void multiplyTransposeAdd(const SparsityPattern& p, const Eigen::VectorXd& values,
+                                 ConstVectorRef x, double scale, VectorRef y) {
+  for (std::size_t k = 0; k < p.size(); ++k)
+    y[p.col[k]] += scale * values[static_cast<Eigen::Index>(k)] * x[p.row[k]];
+}
+
+}  // namespace mbobs::detail

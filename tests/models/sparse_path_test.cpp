@@ -1,0 +1,94 @@
+// ALI3-P on the sparse path (tangent matrix on the model's patterns, CHOLMOD) gives the same
+// trajectory as on the dense path (dense LU): on the linkages, which use the dense fallbacks of
+// the sparse structure, and on the chains, which provide their own; and "auto" picks dense on
+// the linkages.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+
+#include "fourbar.hpp"
+#include "mbobs/dynamics.hpp"
+#include "mbobs/kinematics.hpp"
+#include "mbobs/simulation.hpp"
+#ifdef MBOBS_HAVE_FIVEBAR
+#include "fivebar.hpp"
+#endif
+#ifdef HAVE_MBOBS_MODEL_NBAR_CHAIN
+#include "nbar_chain.hpp"
+#endif
+#ifdef HAVE_MBOBS_MODEL_PENDULUM_CHAIN
+#include "pendulum_chain.hpp"
+#endif
+
+namespace {
+
+// max over the stored rows of |q_a − q_b|, ALI3-P from `initial` for `duration` at Δt = 5 ms.
+double maxDifference(const mbobs::Model& model, const mbobs::State& initialA, const std::string& a,
+                     const mbobs::State& initialB, const std::string& b, double duration) {
+  auto first = mbobs::makeFormulation(model, a);
+  auto second = mbobs::makeFormulation(model, b);
+  const auto x = mbobs::simulate(model, *first, initialA, duration, 5e-3);
+  const auto y = mbobs::simulate(model, *second, initialB, duration, 5e-3);
+  REQUIRE(x.size() == y.size());
+  CHECK(x.nonConvergedSteps == 0);
+  CHECK(y.nonConvergedSteps == 0);
+  return (x.q - y.q).lpNorm<Eigen::Infinity>();
+}
+
+// The two paths agree to the iteration tolerances (10⁻¹⁰ on Δq and on the projected constraint
+// residuals): within 1e-10 over a short horizon; over a long one within 1e-9, or, where the
+// motion amplifies round-off (the linkages crossing their branch switches), no further apart
+// than the dense path is from itself after a 1e-15 relative perturbation of q0, times 10.
+void check(const mbobs::Model& model, double shortHorizon, double longHorizon) {
+  mbobs::Kinematics kinematics(model);
+  const auto initial = mbobs::initialState(model, kinematics);
+  CHECK(mbobs::makeFormulation(model, "ali3p-dense")->name() == "ali3p");
+  CHECK(mbobs::makeFormulation(model, "ali3p-sparse")->name() == "ali3p-sparse");
+  const double early = maxDifference(model, initial, "ali3p-dense", initial, "ali3p-sparse", shortHorizon);
+  const double late = maxDifference(model, initial, "ali3p-dense", initial, "ali3p-sparse", longHorizon);
+  auto perturbed = initial;
+  perturbed.q *= 1.0 + 1e-15;
+  const double sensitivity = maxDifference(model, initial, "ali3p-dense", perturbed, "ali3p-dense", longHorizon);
+  WARN(model.name() << " (n = " << model.coordinateCount() << "): max |q_dense - q_sparse| = " << early
+                    << " over " << shortHorizon << " s, " << late << " over " << longHorizon
+                    << " s; dense against dense with q0 perturbed by 1e-15: " << sensitivity);
+  CHECK(early <= 1e-10);
+  CHECK(late <= std::max(1e-9, 10.0 * sensitivity));
+}
+
+}  // namespace
+
+TEST_CASE("sparse path: ALI3-P gives the dense trajectory on the four-bar", "[formulations][sparse]") {
+  mbobs::models::FourBarParameters parameters;
+  parameters.damping = 2.0;  // C enters the tangent matrix too
+  check(mbobs::models::FourBar(parameters), 0.25, 5.0);
+  // "ali3p" chooses the dense path on a linkage.
+  const mbobs::models::FourBar model;
+  CHECK(mbobs::makeFormulation(model, "ali3p")->name() == "ali3p");
+}
+
+#ifdef MBOBS_HAVE_FIVEBAR
+TEST_CASE("sparse path: ALI3-P gives the dense trajectory on the five-bar", "[formulations][sparse]") {
+  check(mbobs::models::FiveBar(), 0.25, 5.0);
+}
+#endif
+
+#ifdef HAVE_MBOBS_MODEL_NBAR_CHAIN
+TEST_CASE("sparse path: ALI3-P gives the dense trajectory on the closed chain", "[formulations][sparse]") {
+  check(mbobs::models::NBarChain(mbobs::models::NBarChainParameters(8)), 1.0, 5.0);
+  check(mbobs::models::NBarChain(mbobs::models::NBarChainParameters(40)), 1.0, 2.0);
+  const mbobs::models::NBarChain small{mbobs::models::NBarChainParameters(2)};
+  const mbobs::models::NBarChain large{mbobs::models::NBarChainParameters(4)};
+  CHECK(mbobs::makeFormulation(small, "ali3p")->name() == "ali3p");
+  CHECK(mbobs::makeFormulation(large, "ali3p")->name() == "ali3p-sparse");
+}
+#endif
+
+#ifdef HAVE_MBOBS_MODEL_PENDULUM_CHAIN
+TEST_CASE("sparse path: ALI3-P gives the dense trajectory on the pendulum chain", "[formulations][sparse]") {
+  mbobs::models::PendulumChainParameters parameters(4);
+  parameters.jointStiffness = 3.0;
+  parameters.jointDamping = 0.2;
+  check(mbobs::models::PendulumChain(parameters), 1.0, 3.0);
+}
+#endif
