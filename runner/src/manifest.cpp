@@ -87,7 +87,8 @@ json gitCommit() {
           firstLine(git + " status --porcelain --untracked-files=no 2>/dev/null | head -n 1", &statusOk);
       return {{"commit", commit},
               {"dirty", statusOk ? json(!changes.empty()) : json(nullptr)},
-              {"how", "git rev-parse HEAD in " + source + " at run time"}};
+              {"how", "git rev-parse HEAD in " + source + " at run time"},
+              {"configure_time_commit", MBOBS_RUNNER_CONFIGURE_COMMIT}};
     }
   }
   const std::string configured = MBOBS_RUNNER_CONFIGURE_COMMIT;

@@ -15,18 +15,20 @@ std::string duration(double seconds) {
 
 }  // namespace
 
-Progress::Progress(std::FILE* out, bool terminal) : out_(out), terminal_(terminal) {}
+Progress::Progress(std::FILE* out, bool terminal)
+    : out_(out), terminal_(terminal), last_(std::chrono::steady_clock::now()) {}
 
 void Progress::update(const std::string& pass, std::size_t done, std::size_t total, const RunResult& r) {
   const auto now = std::chrono::steady_clock::now();
-  if (pass != pass_) {
+  if (pass != pass_) {  // a pass starts when the previous one ended (or at construction)
     if (open_) std::fputc('\n', out_);
     open_ = false;
     pass_ = pass;
-    start_ = now;  // the rate of a pass from its first report (close enough)
+    start_ = last_;
   }
+  last_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double rate = elapsed > 0 && done > 1 ? static_cast<double>(done - 1) / elapsed : 0.0;
+  const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
   if (terminal_) {
     constexpr int width = 30;
     const int filled = total > 0 ? static_cast<int>(width * static_cast<double>(done) / static_cast<double>(total)) : width;

@@ -14,7 +14,7 @@ set_target_properties(mbobs_runner_fixture_scripted_filter PROPERTIES
   BUILD_RPATH "$ORIGIN/../.."
   LIBRARY_OUTPUT_DIRECTORY ${MBOBS_RUNNER_FIXTURE_DIR})
 add_dependencies(${MBOBS_TEST_TARGET} mbobs mbobs_runner_fixture_scripted_filter)
-foreach(plugin mbobs_fourbar mbobs_fivebar mbobs_gyroscope mbobs_encoder mbobs_errorEKF mbobs_CEKF
+foreach(plugin mbobs_fourbar mbobs_fivebar mbobs_gyroscope mbobs_encoder mbobs_accelerometer mbobs_errorEKF mbobs_CEKF
                mbobs_DEKF mbobs_UKF mbobs_SCKF mbobs_DIEKFpm)
   if(TARGET ${plugin})
     add_dependencies(${MBOBS_TEST_TARGET} ${plugin})

@@ -357,3 +357,65 @@ TEST_CASE("Ctrl-C stops between runs, writes what finished, marks it incomplete,
   // An incomplete shard cannot be merged.
   checkOneLineError(box.run("merge out --out merged"), {"incomplete"});
 }
+
+TEST_CASE("an experiment using every feature of docs/experiment-format.md validates and runs", "[runner]") {
+  Sandbox box;
+  box.write("every.json", json::parse(R"({
+    "name": "every feature",
+    "note": "model parameters, model errors as a dimension, multirate, accelerometer with kappa, filter parameters, a filter on some sets only, an override",
+    "model": {"plugin": "fourbar", "parameters": {"gravity_m_s2": -9.81}},
+    "model_errors": [
+      {"name": "demo errors", "kinds": ["gravity", "initial_position"], "scale": 1},
+      {"name": "exact model", "kinds": []}
+    ],
+    "sensor_sets": [
+      {"name": "slow encoder", "note": "multirate",
+       "sensors": [{"plugin": "encoder", "attach": "crank", "period_s": 0.05},
+                   {"plugin": "gyroscope", "attach": "coupler", "sigma": 9.839439e-4}]},
+      {"name": "acc crank perpendicular",
+       "sensors": [{"plugin": "accelerometer", "attach": "crank", "position_m": [2, 0],
+                    "axis_angle_rad": 1.5707963267948966, "std_scale": 2}]}
+    ],
+    "filters": [
+      {"plugin": "errorEKF"},
+      {"plugin": "UKF", "parameters": {"alpha": 1e-3}},
+      {"name": "DEKF slow plant", "plugin": "DEKF", "parameters": {"transition_noise_zpp": 0.01},
+       "sensor_sets": ["slow encoder"],
+       "overrides": [{"sensor_sets": ["slow encoder"], "parameters": {"transition_noise_zpp": 0.05},
+                      "note": "a little more plant noise between the slow readings"}]}
+    ],
+    "dt": 0.005,
+    "duration": 0.5,
+    "repetitions": 2,
+    "seed": 10,
+    "timing_repetitions": 1,
+    "output": {"plots": false, "history_csv": true}
+  })"));
+  const auto valid = box.run("validate every.json");
+  INFO(valid.err);
+  REQUIRE(valid.exitCode == 0);
+  CHECK(contains(valid.out, "20 runs (2 sensor sets x 3 filters x 2 model errors x 2 repetitions)"));
+  const auto r = box.run("run every.json --out out");
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  const json results = readJson(box.work / "out/results.json");
+  REQUIRE(results["runs"].size() == 20);
+  int tuned = 0;
+  for (const auto& run : results["runs"]) {
+    CHECK(run["status"] == "ok");
+    CHECK(fs::exists(box.work / "out" / run["files"]["history"].get<std::string>()));
+    tuned += run["tuning"] == "override";
+  }
+  CHECK(tuned == 4);  // DEKF on the slow encoder, 2 model errors × 2 repetitions
+  // The exact model's uncorrected RMSE is zero: the filters' model is the truth.
+  CHECK(results["runs"].back()["model_error"] == "exact model");
+  CHECK(results["runs"].back()["uncorrected_rmse"]["position"] == 0.0);
+  const std::string report = readFile(box.work / "out/report.md");
+  CHECK(contains(report, "## Model error: demo errors"));
+  CHECK(contains(report, "## Model error: exact model"));
+  CHECK(contains(report, "## Tuning"));
+  CHECK(contains(report, "a little more plant noise"));
+  // --reference-tuning drops the override.
+  REQUIRE(box.run("run every.json --out reference --reference-tuning").exitCode == 0);
+  for (const auto& run : readJson(box.work / "reference/results.json")["runs"]) CHECK(run["tuning"] == "base");
+}

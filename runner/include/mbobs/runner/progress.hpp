@@ -23,7 +23,7 @@ private:
   bool terminal_;
   bool open_ = false;
   std::string pass_;
-  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point start_, last_;
 };
 
 }  // namespace mbobs::runner
