@@ -102,6 +102,35 @@ public:
   void drivingTerms(double t, VectorRef b, VectorRef bDot, VectorRef bDdot) const override {
     call("Model::drivingTerms", [&] { inner_->drivingTerms(t, b, bDot, bDdot); });
   }
+  bool hasSparseStructure() const override {
+    return call("Model::hasSparseStructure", [&] { return inner_->hasSparseStructure(); });
+  }
+  SparsityPattern constraintJacobianPattern() const override {
+    return call("Model::constraintJacobianPattern",
+                [&] { return inner_->constraintJacobianPattern(); });
+  }
+  SparsityPattern massMatrixPattern() const override {
+    return call("Model::massMatrixPattern", [&] { return inner_->massMatrixPattern(); });
+  }
+  SparsityPattern forceJacobianPattern() const override {
+    return call("Model::forceJacobianPattern", [&] { return inner_->forceJacobianPattern(); });
+  }
+  void constraintJacobianValues(ConstVectorRef q, VectorRef values) const override {
+    call("Model::constraintJacobianValues", [&] { inner_->constraintJacobianValues(q, values); });
+  }
+  void constraintJacobianDotValues(ConstVectorRef q, ConstVectorRef v,
+                                   VectorRef values) const override {
+    call("Model::constraintJacobianDotValues",
+         [&] { inner_->constraintJacobianDotValues(q, v, values); });
+  }
+  void massMatrixValues(ConstVectorRef q, VectorRef values) const override {
+    call("Model::massMatrixValues", [&] { inner_->massMatrixValues(q, values); });
+  }
+  void forceJacobianValues(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef kValues,
+                           VectorRef cValues) const override {
+    call("Model::forceJacobianValues",
+         [&] { inner_->forceJacobianValues(q, qp, t, kValues, cValues); });
+  }
   void forces(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef Q) const override {
     call("Model::forces", [&] { inner_->forces(q, qp, t, Q); });
   }
