@@ -133,11 +133,10 @@ int runExperiment(const RunOptions& o) {
   options.progress = [&](const std::string& pass, std::size_t done, std::size_t total, const RunResult& run) {
     progress.update(pass, done, total, run);
   };
-  StudyResult study;
-  {
-    InterruptGuard guard;
-    study = runStudy(experiment, specs, options);
-  }
+  // Ctrl-C is caught until the folder is committed: during the runs it stops the study, later
+  // (plots, files) it only makes the exit code 130; a second Ctrl-C stops at once.
+  InterruptGuard guard;
+  StudyResult study = runStudy(experiment, specs, options);
   progress.finish();
   const bool stopped = interrupted.load();
 
@@ -220,6 +219,11 @@ int runExperiment(const RunOptions& o) {
   if (stopped) {
     std::fprintf(stderr, "mbobs: interrupted: wrote the %zu runs that finished to %s, marked incomplete\n", done,
                  where.c_str());
+    return kExitInterrupted;
+  }
+  if (interrupted.load()) {
+    std::fprintf(stderr, "mbobs: interrupted after the runs: the results in %s are complete%s\n", where.c_str(),
+                 runPlots ? " (some plots may be missing)" : "");
     return kExitInterrupted;
   }
   return failed > 0 ? kExitRunFailed : kExitOk;

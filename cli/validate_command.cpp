@@ -37,10 +37,14 @@ int validateFiles(const ValidateOptions& o) {
     if (overrides > 0)
       std::printf(", %zu tuning override%s%s", overrides, overrides == 1 ? "" : "s",
                   o.referenceTuning ? " (ignored: --reference-tuning)" : "");
-    std::printf("\n  plugins:");
-    for (const auto& plugin : summary.plugins)
-      std::printf(" %s %s;", plugin["name"].get<std::string>().c_str(), plugin["version"].get<std::string>().c_str());
-    std::printf("\n");
+    std::string plugins;
+    for (const auto& plugin : summary.plugins) {
+      if (!plugins.empty()) plugins += ", ";
+      plugins += plugin["name"].get<std::string>();
+      plugins += ' ';
+      plugins += plugin["version"].get<std::string>();
+    }
+    std::printf("\n  plugins: %s\n", plugins.c_str());
   }
   return kExitOk;
 }

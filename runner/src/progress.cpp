@@ -48,6 +48,7 @@ void Progress::update(const std::string& pass, std::size_t done, std::size_t tot
     std::fprintf(out_, "[%zu/%zu] %s run %d: %s / %s / %s r%d: %s", done, total, pass.c_str(), r.spec.index,
                  r.modelError.c_str(), r.sensorSet.c_str(), r.filter.c_str(), r.spec.repetition, toString(r.status));
     if (r.status == RunStatus::diverged) std::fprintf(out_, " at step %lld", r.divergedAtStep);
+    if (r.status == RunStatus::failed) std::fprintf(out_, ": %s", r.message.c_str());
     if (pass == "timing" || pass == "run") {
       if (r.usPerStep) std::fprintf(out_, ", %.3g us/step", *r.usPerStep);
     }

@@ -145,6 +145,9 @@ TEST_CASE("errors: an empty list of sensor sets, sensors or filters", "[runner][
   json study = smallStudy();
   study["filters"] = json::array();
   refused(study, {"bad.json: /filters: expected a non-empty array of filters, got an empty array"});
+  json sensors = smallStudy();
+  sensors["sensor_sets"][0]["sensors"] = json::array();
+  refused(sensors, {"bad.json: /sensor_sets/0/sensors: expected a non-empty array of sensors, got an empty array"});
 }
 
 TEST_CASE("errors: two sensor sets, filters or model errors of one name", "[runner][errors]") {
@@ -154,6 +157,9 @@ TEST_CASE("errors: two sensor sets, filters or model errors of one name", "[runn
   json filters = smallStudy();
   filters["filters"][1]["plugin"] = "errorEKF";
   refused(filters, {"bad.json: /filters/1: expected a filter \"name\" no other filter has, got \"errorEKF\""});
+  json errors = smallStudy();
+  errors["model_errors"] = json::parse(R"([{"kinds": ["gravity"]}, {"kinds": ["gravity"], "scale": 1}])");
+  refused(errors, {"bad.json: /model_errors/1: two model-error entries are called \"gravity\""});
 }
 
 TEST_CASE("errors: a negative sigma", "[runner][errors]") {
@@ -277,4 +283,25 @@ TEST_CASE("errors: merge of folders that are not results folders", "[runner][err
   checkOneLineError(box.run("merge empty --out merged"), {"'empty' holds no manifest.json and results.json"});
   checkOneLineError(box.run("merge nowhere --out merged"), {"'nowhere' is not a folder"});
   CHECK_FALSE(fs::exists(box.work / "merged"));
+}
+
+TEST_CASE("errors: merge: a shard missing, given twice, foreign or incomplete", "[runner][errors]") {
+  Sandbox box;
+  json study = smallStudy();
+  study["duration"] = 0.1;
+  study["repetitions"] = 1;
+  box.write("small.json", study);
+  for (const char* k : {"1", "2"}) REQUIRE(box.run(std::string("run small.json --shard ") + k + "/2 --out s" + k).exitCode == 0);
+  study["seed"] = 99;
+  box.write("other.json", study);
+  REQUIRE(box.run("run other.json --shard 2/2 --out foreign").exitCode == 0);
+  checkOneLineError(box.run("merge s1 --out m"), {"merge: shard 2/2 missing"});
+  checkOneLineError(box.run("merge s1 s1 s2 --out m"), {"merge: 's1' and 's1' are both shard 1/2"});
+  checkOneLineError(box.run("merge s1 foreign --out m"),
+                    {"merge: 'foreign' is not a shard of the same experiment as 's1' (their resolved experiments"});
+  json results = readJson(box.work / "s2/results.json");
+  results["complete"] = false;
+  std::ofstream(box.work / "s2/results.json") << results.dump();
+  checkOneLineError(box.run("merge s1 s2 --out m"), {"merge: 's2' is incomplete (that run was interrupted); run its shard again"});
+  CHECK_FALSE(fs::exists(box.work / "m"));
 }
