@@ -184,6 +184,12 @@ void Kinematics::setConfiguration(ConstVectorRef q) {
   }
 }
 
+void Kinematics::factorizeAt(ConstVectorRef q) {
+  q_ = q;
+  evaluateJacobian(q_);
+  factorize();
+}
+
 PositionSolveReport Kinematics::solvePosition(VectorRef q) {
   const auto& dep = model_.dependentIndices();
   PositionSolveReport report;

@@ -21,7 +21,7 @@ constexpr double kMinimumGrowth = 1e-3;
 struct SparseLu::Klu {
   struct Cached {
     klu_numeric* numeric = nullptr;
-    double rgrowthAtFactor = 0.0;
+    double rcondAtFactor = 0.0, rgrowthAtFactor = 0.0;
     long lastUse = -1;
   };
   klu_common common{};
@@ -59,7 +59,7 @@ SparseLu::SparseLu(int n, const std::vector<std::pair<int, int>>& entries) : n_(
   // scaling a refactorization and solve cost about 20 % less; constraint Jacobians of natural
   // coordinates have rows of comparable size (lengths, and 1 in the angle constraints).
   klu_->common.btf = 0;
-  klu_->common.scale = 0;
+  klu_->common.scale = -1;  // (−1: no scaling and no input check; the pattern is built here)
   klu_->symbolic = klu_analyze(n, columnStart_.data(), rowIndex_.data(), &klu_->common);
   if (klu_->symbolic == nullptr)
     throw NumericalError("sparse LU (KLU): symbolic analysis failed, status " + std::to_string(klu_->common.status));
@@ -89,11 +89,16 @@ double SparseLu::factorize() {
     const bool ok = klu_refactor(columnStart_.data(), rowIndex_.data(), values_.data(), k.symbolic,
                                  cached.numeric, &k.common) != 0 &&
                     k.common.status == KLU_OK && klu_rcond(k.symbolic, cached.numeric, &k.common) != 0;
-    const bool grown = ok && klu_rgrowth(columnStart_.data(), rowIndex_.data(), values_.data(), k.symbolic,
-                                         cached.numeric, &k.common) != 0;
-    if (!grown || !(k.common.rgrowth >= std::min(kMinimumGrowth, 0.5 * cached.rgrowthAtFactor)) ||
-        !(k.common.rcond > 1e-14))
-      return false;
+    if (!ok || !(k.common.rcond > 1e-14)) return false;
+    // The pivot ratio is O(n) to get, the pivot growth O(nnz): while the first has not fallen far
+    // below its value at this sequence's full factorization the pivots are still those of a
+    // pivoted factorization, and the second is only computed otherwise.
+    if (!(k.common.rcond >= 0.1 * cached.rcondAtFactor)) {
+      if (klu_rgrowth(columnStart_.data(), rowIndex_.data(), values_.data(), k.symbolic, cached.numeric,
+                      &k.common) == 0 ||
+          !(k.common.rgrowth >= std::min(kMinimumGrowth, 0.5 * cached.rgrowthAtFactor)))
+        return false;
+    }
     cached.lastUse = k.clock;
     k.current = c;
     ++refactorizations_;
@@ -121,6 +126,7 @@ double SparseLu::factorize() {
   }
   klu_rgrowth(columnStart_.data(), rowIndex_.data(), values_.data(), k.symbolic, cached.numeric, &k.common);
   cached.rgrowthAtFactor = k.common.rgrowth;
+  cached.rcondAtFactor = k.common.rcond;
   cached.lastUse = k.clock;
   k.current = target;
   return k.common.rcond;

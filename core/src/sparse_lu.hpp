@@ -9,9 +9,11 @@
 // of their columns. Switching constraints (the crank-angle branches) and large motions can void
 // it; so a few numeric factorizations, each with its own pivot sequence, are kept
 // (kCachedStructures): factorize() refactorizes with the one in use, else with the others, and
-// keeps the first whose reciprocal pivot growth (klu_rgrowth) is at least 10⁻³, or half of what
-// that sequence's own full factorization reached. Only when none qualifies does it pay a full
-// factorization with pivoting, which allocates; fullFactorizations() counts them.
+// keeps the first whose reciprocal pivot ratio (klu_rcond, O(n)) is still at least a tenth of its
+// value at that sequence's full factorization or, failing that, whose reciprocal pivot growth
+// (klu_rgrowth, O(nnz)) is at least 10⁻³ or half of what the full factorization reached. Only
+// when none qualifies does it pay a full factorization with pivoting, which allocates;
+// fullFactorizations() counts them.
 #include <memory>
 #include <utility>
 #include <vector>

@@ -9,7 +9,13 @@
 /// error reset to zero. Parameters (JSON): the NoiseParameters keys (init_var_z, init_var_zp,
 /// transition_noise_zp, transition_noise_zpp are used), "formulation" ("ali3p" | "matrixr"),
 /// "correction" ("first_order": q += R δz as the reference | "position_problem": z += δz then
-/// the position problem, for large corrections such as GPS fixes).
+/// the position problem, for large corrections such as GPS fixes), "linear_solver" ("auto" |
+/// "dense" | "sparse": the linear algebra of ALI3-P's tangent matrix and of the kinematics; auto
+/// is dense on the linkages and sparse on large models with a sparse structure).
+///
+/// Cost: without acceleration sensors the sensor Jacobians need only R and ∂q̇/∂z
+/// (KinematicDerivatives::computeVelocityLevel), so a step is one ALI3-P step plus O(n) work
+/// for a fixed number of DOFs and channels on the sparse path.
 #include <memory>
 
 #include "kalman_update.hpp"
@@ -22,6 +28,19 @@ namespace mbobs::filters {
 
 class ErrorEkf final : public Filter {
 public:
+  /// Time spent in each phase of step() (seconds, summed over the timed steps): the multibody
+  /// prediction, the kinematic derivatives and sensor model with their Jacobians, the covariance
+  /// prediction and Kalman update, and the correction on the manifold. Measured only while
+  /// setPhaseTiming(true) (a few clock reads per step); off by default, costing nothing.
+  struct PhaseTimes {
+    double dynamics = 0.0, jacobians = 0.0, update = 0.0, correction = 0.0;
+    long steps = 0;
+    long dynamicsIterations = 0;  ///< Newton iterations of the multibody steps timed
+  };
+  void setPhaseTiming(bool on) { phaseTiming_ = on; }
+  const PhaseTimes& phaseTimes() const { return phases_; }
+  void resetPhaseTimes() { phases_ = {}; }
+
   std::string name() const override { return "errorEKF"; }
   void initialize(const FilterSetup& setup) override;
   void step(const Measurement& measurement) override;
@@ -37,6 +56,9 @@ private:
   const SensorSet* sensors_ = nullptr;
   double dt_ = 0.0;
   bool positionProblemCorrection_ = false;
+  bool accelerationSensors_ = false;
+  bool phaseTiming_ = false;
+  PhaseTimes phases_;
   nlohmann::json resolved_;
   State state_;
   std::unique_ptr<TimeStepper> stepper_;

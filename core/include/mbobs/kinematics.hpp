@@ -59,6 +59,9 @@ public:
 
   /// Evaluate Φq(q), factorize Φd and compute R(q). Throws NumericalError if Φd is singular.
   void setConfiguration(ConstVectorRef q);
+  /// As setConfiguration but without computing R (which keeps its previous value): for callers
+  /// that need only the velocity and acceleration problems and S at q (f solves fewer).
+  void factorizeAt(ConstVectorRef q);
 
   /// q̇ with the given independent velocities ż (f) at the current configuration.
   void solveVelocity(ConstVectorRef zp, VectorRef qp);
