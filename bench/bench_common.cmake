@@ -1,0 +1,13 @@
+# Shared by the bench_filters and bench_scaling fragments: link what exists of the models,
+# sensors and filters, and say so to the source with HAVE_<LIBRARY> definitions.
+foreach(lib mbobs_model_fourbar mbobs_model_fivebar mbobs_model_nbar_chain mbobs_model_pendulum_chain
+            mbobs_sensor_gyroscope mbobs_sensor_encoder
+            mbobs_filter_errorEKF mbobs_filter_errorEKF_FE mbobs_filter_CEKF mbobs_filter_DEKF
+            mbobs_filter_UKF mbobs_filter_SCKF mbobs_filter_DIEKFpm)
+  if(TARGET ${lib})
+    target_link_libraries(${MBOBS_BENCH_TARGET} PRIVATE ${lib})
+    string(TOUPPER ${lib} upper)
+    target_compile_definitions(${MBOBS_BENCH_TARGET} PRIVATE HAVE_${upper}=1)
+  endif()
+endforeach()
+target_include_directories(${MBOBS_BENCH_TARGET} PRIVATE ${CMAKE_CURRENT_LIST_DIR})

@@ -1,0 +1,213 @@
+#pragma once
+// Shared by the benchmark programs (each is one source file, which includes this header once):
+// the models and sensor sets of the benchmarks, the estimation scenario a filter case runs
+// (truth, filter model with errors, readings), the filters available in this build, and a heap
+// allocation counter (malloc interposed in the program, counting only while `counting` is set).
+#include <atomic>
+#include <cstdlib>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "mbobs/estimation.hpp"
+#include "mbobs/filter.hpp"
+#include "mbobs/model.hpp"
+#include "mbobs/sensor_set.hpp"
+#ifdef HAVE_MBOBS_MODEL_FOURBAR
+#include "fourbar.hpp"
+#endif
+#ifdef HAVE_MBOBS_MODEL_FIVEBAR
+#include "fivebar.hpp"
+#endif
+#ifdef HAVE_MBOBS_MODEL_NBAR_CHAIN
+#include "nbar_chain.hpp"
+#endif
+#ifdef HAVE_MBOBS_MODEL_PENDULUM_CHAIN
+#include "pendulum_chain.hpp"
+#endif
+#ifdef HAVE_MBOBS_SENSOR_GYROSCOPE
+#include "gyroscope.hpp"
+#endif
+#ifdef HAVE_MBOBS_SENSOR_ENCODER
+#include "encoder.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_ERROREKF
+#include "error_ekf.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_ERROREKF_FE
+#include "error_ekf_fe.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_CEKF
+#include "cekf.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_DEKF
+#include "dekf.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_UKF
+#include "ukf.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_SCKF
+#include "sckf.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_DIEKFPM
+#include "diekf_pm.hpp"
+#endif
+
+// ---- heap allocation counter ----------------------------------------------------------------
+namespace bench {
+inline std::atomic<bool> counting{false};
+inline std::atomic<long> allocations{0};
+}  // namespace bench
+
+#if !defined(__SANITIZE_ADDRESS__)
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void* malloc(std::size_t size) {
+  if (bench::counting.load(std::memory_order_relaxed)) bench::allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  if (bench::counting.load(std::memory_order_relaxed)) bench::allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, std::size_t size) {
+  if (bench::counting.load(std::memory_order_relaxed)) bench::allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(pointer, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  if (bench::counting.load(std::memory_order_relaxed)) bench::allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(alignment, size);
+}
+}
+#endif
+
+namespace bench {
+
+constexpr double kDt = 5e-3;          // s
+constexpr std::size_t kSteps = 400;   // 2 s of motion, then the case starts over
+
+// ---- models and sensors ---------------------------------------------------------------------
+struct SensorSpec {
+  std::string plugin;  // "gyroscope" | "encoder"
+  nlohmann::json parameters;
+};
+
+struct ModelSpec {
+  std::string name;    // "fourbar", "nbar-chain-16", ...
+  std::string family;  // "fourbar", "fivebar", "nbar-chain", "pendulum-chain"
+  int links = 0;       // chains only
+  std::function<std::unique_ptr<mbobs::Model>()> make;
+  std::vector<SensorSpec> sensors;
+};
+
+inline std::unique_ptr<mbobs::Sensor> makeSensor(const SensorSpec& s, const mbobs::Model& model) {
+#ifdef HAVE_MBOBS_SENSOR_GYROSCOPE
+  if (s.plugin == "gyroscope") return std::make_unique<mbobs::sensors::Gyroscope>(model, s.parameters);
+#endif
+#ifdef HAVE_MBOBS_SENSOR_ENCODER
+  if (s.plugin == "encoder") return std::make_unique<mbobs::sensors::Encoder>(model, s.parameters);
+#endif
+  throw mbobs::InputError("benchmark: sensor " + s.plugin + " not in this build");
+}
+
+#ifdef HAVE_MBOBS_MODEL_NBAR_CHAIN
+// The closed chain: a gyroscope on the last rod, an encoder on the first (the DOF).
+inline ModelSpec nbarChain(int links) {
+  return {"nbar-chain-" + std::to_string(links), "nbar-chain", links,
+          [links] { return std::make_unique<mbobs::models::NBarChain>(mbobs::models::NBarChainParameters(links)); },
+          {{"gyroscope", {{"attach", "link" + std::to_string(links)}}}, {"encoder", {{"attach", "link1"}}}}};
+}
+#endif
+
+#ifdef HAVE_MBOBS_MODEL_PENDULUM_CHAIN
+// The open chain: a gyroscope on every link.
+inline ModelSpec pendulumChain(int links) {
+  std::vector<SensorSpec> sensors;
+  for (int k = 1; k <= links; ++k) sensors.push_back({"gyroscope", {{"attach", "link" + std::to_string(k)}}});
+  return {"pendulum-chain-" + std::to_string(links), "pendulum-chain", links,
+          [links] {
+            return std::make_unique<mbobs::models::PendulumChain>(mbobs::models::PendulumChainParameters(links));
+          },
+          sensors};
+}
+#endif
+
+inline std::vector<ModelSpec> linkages() {
+  std::vector<ModelSpec> out;
+#ifdef HAVE_MBOBS_MODEL_FOURBAR
+  out.push_back({"fourbar", "fourbar", 0, [] { return std::make_unique<mbobs::models::FourBar>(); },
+                 {{"gyroscope", {{"attach", "coupler"}}}}});
+#endif
+#ifdef HAVE_MBOBS_MODEL_FIVEBAR
+  out.push_back({"fivebar", "fivebar", 0, [] { return std::make_unique<mbobs::models::FiveBar>(); },
+                 {{"gyroscope", {{"attach", "coupler1"}}}, {"gyroscope", {{"attach", "coupler2"}}}}});
+#endif
+  return out;
+}
+
+// ---- the estimation scenario of a model -----------------------------------------------------
+// Truth = the model; the filter's model = the model with the errors [gravity, initial
+// position] of the reference protocol; readings synthesized from the truth at every step.
+struct Scenario {
+  std::unique_ptr<mbobs::Model> truth, filterModel;
+  mbobs::SensorSet truthSensors, filterSensors;
+  mbobs::GroundTruth groundTruth;
+  std::vector<mbobs::Measurement> readings;
+  mbobs::FilterSetup setup;
+
+  explicit Scenario(const ModelSpec& spec) {
+    truth = spec.make();
+    mbobs::ModelErrors errors;
+    errors.kinds = {mbobs::ModelErrors::Kind::gravity, mbobs::ModelErrors::Kind::initialPosition};
+    filterModel = truth->withErrors(errors);
+    for (const auto& s : spec.sensors) {
+      truthSensors.add(makeSensor(s, *truth));
+      filterSensors.add(makeSensor(s, *filterModel));
+    }
+    groundTruth = mbobs::simulateGroundTruth(*truth, *filterModel, kDt * static_cast<double>(kSteps), kDt);
+    readings = mbobs::synthesizeMeasurements(truthSensors, groundTruth, 10);
+    setup = mbobs::makeFilterSetup(*filterModel, filterSensors,
+                                   Eigen::VectorXd::Ones(filterSensors.dimension()), kDt,
+                                   nlohmann::json::object());
+  }
+};
+
+// ---- the filters of this build ----------------------------------------------------------------
+struct FilterSpec {
+  std::string name;
+  std::function<std::unique_ptr<mbobs::Filter>()> make;
+};
+
+inline std::vector<FilterSpec> filters() {
+  std::vector<FilterSpec> out;
+#ifdef HAVE_MBOBS_FILTER_ERROREKF
+  out.push_back({"errorEKF", [] { return std::make_unique<mbobs::filters::ErrorEkf>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_ERROREKF_FE
+  out.push_back({"errorEKF_FE", [] { return std::make_unique<mbobs::filters::ErrorEkfFe>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_CEKF
+  out.push_back({"CEKF", [] { return std::make_unique<mbobs::filters::Cekf>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_DEKF
+  out.push_back({"DEKF", [] { return std::make_unique<mbobs::filters::Dekf>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_UKF
+  out.push_back({"UKF", [] { return std::make_unique<mbobs::filters::Ukf>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_SCKF
+  out.push_back({"SCKF", [] { return std::make_unique<mbobs::filters::Sckf>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_DIEKFPM
+  out.push_back({"DIEKFpm", [] { return std::make_unique<mbobs::filters::DiekfPm>(); }});
+#endif
+  return out;
+}
+
+}  // namespace bench
