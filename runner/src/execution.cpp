@@ -198,7 +198,7 @@ StudyResult runStudy(const Experiment& e, const std::vector<RunSpec>& specs, con
       r.message = "an exception that is not a std::exception";
     }
     r.done = true;
-    report(timedInline ? "run" : "accuracy", specs.size(), r);
+    report(timedInline ? "accuracy+timing" : "accuracy", specs.size(), r);
   });
 
   // Pass 2: cost, one run at a time, nothing else running.

@@ -49,7 +49,7 @@ void Progress::update(const std::string& pass, std::size_t done, std::size_t tot
                  r.modelError.c_str(), r.sensorSet.c_str(), r.filter.c_str(), r.spec.repetition, toString(r.status));
     if (r.status == RunStatus::diverged) std::fprintf(out_, " at step %lld", r.divergedAtStep);
     if (r.status == RunStatus::failed) std::fprintf(out_, ": %s", r.message.c_str());
-    if (pass == "timing" || pass == "run") {
+    if (pass != "accuracy") {
       if (r.usPerStep) std::fprintf(out_, ", %.3g us/step", *r.usPerStep);
     }
     if (pass != "timing" && r.rmse) std::fprintf(out_, ", position RMSE %.3g", r.rmse->position);

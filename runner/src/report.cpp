@@ -42,7 +42,9 @@ std::string fmt(double x) {
 
 std::string ratio(double a, double b) {
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.2g", a / b);
+  const double r = a / b;
+  if (std::isfinite(r) && r >= 100) std::snprintf(buffer, sizeof buffer, "%.0f", r);
+  else std::snprintf(buffer, sizeof buffer, "%.2g", r);
   return buffer;
 }
 
@@ -509,9 +511,11 @@ private:
          << e_.timingRepetitions << " time" << (e_.timingRepetitions == 1 ? "" : "s")
          << " and the median kept; real-time factor = simulated seconds / wall seconds (in results.json). ";
     if (context_.mergedShards > 0)
-      out_ << "Each shard measured cost " << context_.timing
-           << " (see the shards' manifests in manifest.json); shards that ran at the same time on one machine "
-              "shared its CPU.";
+      out_ << (context_.timing == "parallel"
+                   ? "Some shards timed their runs **in parallel** (`--parallel-timing`): those costs are inflated"
+                   : "Each shard timed its runs **sequentially** (no two timed runs of a shard overlapped)")
+           << "; shards that ran at the same time on one machine shared its CPU (the shards' hosts and "
+              "options are in manifest.json, `merged_from`).";
     else if (context_.timing == "parallel")
       out_ << "**Timed in parallel** (`--parallel-timing`, " << context_.jobs
            << " threads): timed runs shared the CPU, so these costs are inflated and noisier.";
