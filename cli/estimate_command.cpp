@@ -162,7 +162,14 @@ int runEstimate(const EstimateOptions& o) {
               static_cast<unsigned long long>(o.seed));
   for (std::size_t k = 0; k < filterSensors.size(); ++k) std::printf(" %s", filterSensors[k].name().c_str());
   std::printf("\n  estimate     %s\n", path.c_str());
-  std::printf("  RMSE of the DOFs (mean over DOFs; rad, rad/s, rad/s^2 for angles):\n");
+  // A diverged run's errors cover only the steps before it diverged: say so on the same line,
+  // so that a short, small-looking RMSE is never read as a result.
+  if (result.diverged)
+    std::printf("  RMSE of the DOFs only up to step %lld, where the filter DIVERGED (not a result; mean "
+                "over DOFs; rad, rad/s, rad/s^2 for angles):\n",
+                static_cast<long long>(result.divergedAtStep));
+  else
+    std::printf("  RMSE of the DOFs (mean over DOFs; rad, rad/s, rad/s^2 for angles):\n");
   printErrors(o.filter.c_str(), result.filter);
   printErrors("uncorrected", result.uncorrected);
   std::printf("  cost         %.2f us/step, real-time factor %.1f (median of %d run%s)\n",

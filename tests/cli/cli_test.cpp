@@ -295,3 +295,22 @@ TEST_CASE("the --plugins option takes one folder per use, before or after the co
   REQUIRE(more != std::string::npos);
   CHECK(extra < more);  // searched in the order given
 }
+
+TEST_CASE("estimate prints the figures of a run that tracks, and flags one that diverged", "[cli]") {
+  Sandbox box;
+  const auto ok = box.run("estimate fourbar --sensors gyroscope:coupler --duration 1 --out ok.csv");
+  INFO(ok.err);
+  REQUIRE(ok.exitCode == 0);
+  CHECK(contains(ok.out, "status       ok"));
+  CHECK(contains(ok.out, "RMSE of the DOFs (mean over DOFs"));
+  CHECK_FALSE(contains(ok.out, "DIVERGED"));
+  CHECK(fs::exists(box.work / "ok.csv"));
+
+  // CEKF's explicit-Euler Riccati step overshoots with the crank gyroscope's small sigma at the
+  // demo tuning (spec §10.3): the errors of its first steps must not read as a result.
+  const auto bad = box.run("estimate fourbar --filter CEKF --sensors gyroscope:crank --duration 1 --out bad.csv");
+  INFO(bad.out << bad.err);
+  CHECK(bad.exitCode == 1);
+  CHECK(contains(bad.out, "where the filter DIVERGED (not a result"));
+  CHECK(contains(bad.out, "status       diverged at step"));
+}
