@@ -155,6 +155,8 @@ private:
   }
 
   std::string level() const { return e_.modelErrors.size() > 1 ? "###" : "##"; }
+  /// False for a replayed log without truth columns: no RMSE of any kind exists.
+  bool scored() const { return !e_.log.enabled || e_.log.truth; }
 
   void header() {
     out_ << "# " << md(e_.name) << "\n\n";
@@ -292,9 +294,18 @@ private:
 
   void tables(int m) {
     const std::string over = e_.repetitions > 1 ? ", mean ± standard deviation over the repetitions" : "";
-    table(m, Metric::position, "Position RMSE of the DOFs (mean over DOFs" + over + ")", true);
-    table(m, Metric::velocity, "Velocity RMSE of the DOFs (mean over DOFs" + over + ")", true);
-    table(m, Metric::acceleration, "Acceleration RMSE of the DOFs (mean over DOFs" + over + ")", true);
+    // A replayed log without truth has nothing to score against: tables of dashes would read as
+    // "the filter does not run on that set".
+    if (scored()) {
+      table(m, Metric::position, "Position RMSE of the DOFs (mean over DOFs" + over + ")", true);
+      table(m, Metric::velocity, "Velocity RMSE of the DOFs (mean over DOFs" + over + ")", true);
+      table(m, Metric::acceleration, "Acceleration RMSE of the DOFs (mean over DOFs" + over + ")", true);
+    } else {
+      out_ << "\n" << level() << " Accuracy\n\nNo RMSE tables: the replayed log has no truth columns "
+              "(`\"log\": {\"truth\": false}`), so there is nothing to score the estimates against. "
+              "The estimates are in the plots (and in runs/ with `history_csv`); the filters' own "
+              "consistency is the NIS below.\n";
+    }
     table(m, Metric::cost, "Cost: µs per filter step (median of " + std::to_string(e_.timingRepetitions) +
                                " timed repetitions" + over + ")", false);
     out_ << "\nUnits are those of the DOF coordinates (rad, rad/s, rad/s² for the linkages' angles). "
@@ -340,6 +351,7 @@ private:
   /// sqrt(rmse_x² + rmse_y²) when the DOFs include coordinates named "x" and "y" (a vehicle's
   /// position on the ground), from the per-DOF RMSE of each run.
   void horizontal(int m) {
+    if (!scored()) return;
     const auto ix = std::find(dofs_.begin(), dofs_.end(), "x");
     const auto iy = std::find(dofs_.begin(), dofs_.end(), "y");
     if (ix == dofs_.end() || iy == dofs_.end()) return;
@@ -375,6 +387,7 @@ private:
 
   /// Per sensor set: the RMSE of every model output, a row per filter and the uncorrected model.
   void outputTables(int m) {
+    if (!scored()) return;
     std::vector<std::string> names;
     for (const auto& r : runs_)
       if (r.done && r.spec.modelError == m && !r.outputNames.empty()) {
@@ -524,7 +537,9 @@ private:
       for (std::size_t i = 0; i < unfinished.size(); ++i) out_ << (i == 0 ? "" : "; ") << md(unfinished[i]);
       out_ << ".\n";
     }
-    if (notTracking.empty())
+    if (!scored())
+      out_ << "- Whether the filters track cannot be judged here: the log has no truth to compare with.\n";
+    else if (notTracking.empty())
       out_ << "- Every filter that ran to the end tracks the mechanism (position RMSE below the uncorrected "
               "model's and within 10× the best filter's on the set).\n";
     else {

@@ -381,6 +381,13 @@ TEST_CASE("record-log then replay gives the simulated study's results bit for bi
         REQUIRE(run["files"]["history"].is_string());
         CHECK(lines(readFile(box.work / "blind" / run["files"]["history"].get<std::string>())).size() == 202);
       }
+      // The report says why there is no accuracy, instead of tables of dashes that would read as
+      // "the filter does not run on that set", and does not claim the filters track.
+      const std::string report = readFile(box.work / "blind/report.md");
+      CHECK(contains(report, "No RMSE tables: the replayed log has no truth columns"));
+      CHECK_FALSE(contains(report, "Position RMSE of the DOFs"));
+      CHECK_FALSE(contains(report, "tracks the mechanism"));
+      CHECK(contains(report, "cannot be judged here"));
     }
   }
 
