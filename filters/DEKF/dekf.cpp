@@ -16,7 +16,8 @@ void Dekf::initialize(const FilterSetup& setup) {
   sensors_ = setup.sensors;
   dt_ = setup.dt;
   JsonReader reader(setup.parameters, "filter 'DEKF' parameters");
-  const auto noise = NoiseParameters::read(reader, NoiseParameters::defaultsFor("DEKF", model_->name()));
+  const auto noise = NoiseParameters::read(reader, NoiseParameters::defaultsFor("DEKF", model_->name()),
+                                           NoiseParameters::dofStateKeys());
   reader.finish();
   resolved_ = nlohmann::json::object();
   noise.writeTo(resolved_);
@@ -34,11 +35,12 @@ void Dekf::initialize(const FilterSetup& setup) {
   update_ = std::make_unique<KalmanUpdate>(2 * f, p);
   update_->setGates(setup.gateChi2);
   P_ = Eigen::MatrixXd::Zero(2 * f, 2 * f);
-  P_.diagonal().head(f).setConstant(noise.initVarZ);
-  P_.diagonal().tail(f).setConstant(noise.initVarZp);
+  const auto perDof = noise.dofState(*model_);
+  P_.diagonal().head(f) = perDof.initVarZ;
+  P_.diagonal().tail(f) = perDof.initVarZp;
   F_ = Eigen::MatrixXd::Identity(2 * f, 2 * f);
   F_.topRightCorner(f, f).diagonal().setConstant(dt_);
-  Qd_ = vanLoanPlantNoise(f, noise.transitionNoiseZp, noise.transitionNoiseZpp, dt_);
+  Qd_ = vanLoanPlantNoise(perDof.qa, perDof.qb, dt_);
   H_.resize(p, 2 * f);
   hzpp_.resize(p, f);
   hq_.resize(p, n);

@@ -45,7 +45,8 @@ void Ukf::initialize(const FilterSetup& setup) {
   sensors_ = setup.sensors;
   dt_ = setup.dt;
   JsonReader reader(setup.parameters, "filter 'UKF' parameters");
-  const auto noise = NoiseParameters::read(reader, NoiseParameters::defaultsFor("UKF", model_->name()));
+  const auto noise = NoiseParameters::read(reader, NoiseParameters::defaultsFor("UKF", model_->name()),
+                                           NoiseParameters::dofStateKeys());
   const double alpha = reader.positiveNumber("alpha", 1e-3);
   const double beta = reader.number("beta", 2.0);
   const double kappa = reader.number("kappa", 0.0);
@@ -102,9 +103,10 @@ void Ukf::initialize(const FilterSetup& setup) {
   points_.assign(static_cast<std::size_t>(points), State(n));
 
   P_ = Eigen::MatrixXd::Zero(L, L);
-  P_.diagonal().head(f).setConstant(noise.initVarZ);
-  P_.diagonal().tail(f).setConstant(noise.initVarZp);
-  Qd_ = vanLoanPlantNoise(f, noise.transitionNoiseZp, noise.transitionNoiseZpp, dt_);
+  const auto perDof = noise.dofState(*model_);
+  P_.diagonal().head(f) = perDof.initVarZ;
+  P_.diagonal().tail(f) = perDof.initVarZp;
+  Qd_ = vanLoanPlantNoise(perDof.qa, perDof.qb, dt_);
   chol_.resize(L, L);
   scratch_.resize(L, L);
   sigma_.resize(L, points);

@@ -35,7 +35,8 @@
 /// Parameters (JSON object, unknown keys rejected), defaults per model from spec §6.16:
 ///   "init_var_z", "init_var_zp"           initial variances of z and ż (P0 = diag);
 ///   "transition_noise_zp",
-///   "transition_noise_zpp"                PSDs qa, qb of the Van Loan plant noise;
+///   "transition_noise_zpp"                PSDs qa, qb of the Van Loan plant noise (these four:
+///                                         a number, or per DOF {"<DOF>": v, "default": v});
 ///   "init_var_zpp", "transition_noise_z"  accepted (shared NoiseParameters keys) but unused;
 ///   "alpha" (1e-3, > 0), "beta" (2), "kappa" (0, α²(L + κ) > 0)  unscented scaling;
 ///   "integrator" ("trapezoidal" | "euler")  per-point integration of the filter model;

@@ -1,6 +1,9 @@
 #include "noise_parameters.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -11,8 +14,11 @@ constexpr double deg(double degrees) { return degrees * std::numbers::pi / 180.0
 
 NoiseParameters NoiseParameters::defaultsFor(const std::string& filter, const std::string& model) {
   // Class defaults of the reference (spec §6.0).
-  NoiseParameters p{deg(5) * deg(5), deg(5) * deg(5), deg(5) * deg(5),
-                    deg(1) * deg(1), deg(50) * deg(50), deg(100) * deg(100)};
+  NoiseParameters p;
+  p.initVarZ = p.initVarZp = p.initVarZpp = deg(5) * deg(5);
+  p.transitionNoiseZ = deg(1) * deg(1);
+  p.transitionNoiseZp = deg(50) * deg(50);
+  p.transitionNoiseZpp = deg(100) * deg(100);
   const bool fe = filter == "errorEKF_FE";
   if (model == "fourbar") {
     p.transitionNoiseZ = 0.0;
@@ -43,32 +49,118 @@ NoiseParameters NoiseParameters::defaultsFor(const std::string& filter, const st
   return p;
 }
 
-NoiseParameters NoiseParameters::read(JsonReader& r, const NoiseParameters& d) {
-  NoiseParameters p;
-  p.initVarZ = r.nonNegativeNumber("init_var_z", d.initVarZ);
-  p.initVarZp = r.nonNegativeNumber("init_var_zp", d.initVarZp);
-  p.initVarZpp = r.nonNegativeNumber("init_var_zpp", d.initVarZpp);
-  p.transitionNoiseZ = r.nonNegativeNumber("transition_noise_z", d.transitionNoiseZ);
-  p.transitionNoiseZp = r.nonNegativeNumber("transition_noise_zp", d.transitionNoiseZp);
-  p.transitionNoiseZpp = r.nonNegativeNumber("transition_noise_zpp", d.transitionNoiseZpp);
+namespace {
+// The keys, with the scalar they set.
+struct KeyField {
+  const char* key;
+  double NoiseParameters::*field;
+};
+constexpr KeyField keyFields[] = {{"init_var_z", &NoiseParameters::initVarZ},
+                                  {"init_var_zp", &NoiseParameters::initVarZp},
+                                  {"init_var_zpp", &NoiseParameters::initVarZpp},
+                                  {"transition_noise_z", &NoiseParameters::transitionNoiseZ},
+                                  {"transition_noise_zp", &NoiseParameters::transitionNoiseZp},
+                                  {"transition_noise_zpp", &NoiseParameters::transitionNoiseZpp}};
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+double nonNegative(const nlohmann::json& value, const std::string& location) {
+  if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0.0)
+    throw InputError(location + ": expected a non-negative number, got " + value.dump());
+  return value.get<double>();
+}
+}  // namespace
+
+NoiseParameters NoiseParameters::read(JsonReader& r, const NoiseParameters& d,
+                                      const std::vector<std::string>& perDofKeys) {
+  NoiseParameters p = d;
+  p.perDof.clear();
+  for (const auto& kf : keyFields) {
+    const std::string key = kf.key;
+    const bool objectAllowed = std::find(perDofKeys.begin(), perDofKeys.end(), key) != perDofKeys.end();
+    if (!r.has(key) || !r.value(key).is_object() || !objectAllowed) {
+      if (r.has(key) && r.value(key).is_object())
+        throw InputError(r.locationOf(key) + ": expected a non-negative number" +
+                         (perDofKeys.empty() ? std::string(" (this filter takes no per-DOF values)")
+                                             : " (per-DOF values {\"<DOF>\": value} are accepted for " +
+                                                   joined(perDofKeys) + ")"));
+      p.*kf.field = r.nonNegativeNumber(key, d.*kf.field);
+      continue;
+    }
+    PerDof entry{key, r.locationOf(key), {}};
+    for (auto it = r.value(key).begin(); it != r.value(key).end(); ++it) {
+      const double value = nonNegative(it.value(), entry.location + "/" + it.key());
+      if (it.key() == "default")
+        p.*kf.field = value;
+      else
+        entry.values.emplace_back(it.key(), value);
+    }
+    p.perDof.push_back(std::move(entry));
+  }
   return p;
 }
 
+Eigen::VectorXd NoiseParameters::forDofs(const std::string& key, const Model& model) const {
+  const KeyField* kf = nullptr;
+  for (const auto& candidate : keyFields)
+    if (key == candidate.key) kf = &candidate;
+  if (kf == nullptr) throw std::logic_error("NoiseParameters::forDofs: unknown key " + key);
+  const auto& independent = model.independentIndices();
+  Eigen::VectorXd out = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(independent.size()), this->*kf->field);
+  for (const auto& entry : perDof) {
+    if (entry.key != key) continue;
+    const auto names = model.coordinateNames();
+    std::vector<std::string> dofs;
+    for (const int c : independent) dofs.push_back(names[static_cast<std::size_t>(c)]);
+    for (const auto& [name, value] : entry.values) {
+      const auto it = std::find(dofs.begin(), dofs.end(), name);
+      if (it == dofs.end()) {
+        const std::string nearest = JsonReader::nearest(name, dofs);
+        throw InputError(entry.location + "/" + name + ": '" + name + "' is not a DOF of model '" + model.name() +
+                         "'" + (nearest.empty() ? "" : " (did you mean '" + nearest + "'?)") +
+                         "; its DOFs: " + joined(dofs) + " (or \"default\" for the DOFs not named)");
+      }
+      out[it - dofs.begin()] = value;
+    }
+  }
+  return out;
+}
+
+const std::vector<std::string>& NoiseParameters::dofStateKeys() {
+  static const std::vector<std::string> keys{"init_var_z", "init_var_zp", "transition_noise_zp", "transition_noise_zpp"};
+  return keys;
+}
+
+NoiseParameters::DofState NoiseParameters::dofState(const Model& model) const {
+  return {forDofs("init_var_z", model), forDofs("init_var_zp", model), forDofs("transition_noise_zp", model),
+          forDofs("transition_noise_zpp", model)};
+}
+
 void NoiseParameters::writeTo(nlohmann::json& out) const {
-  out["init_var_z"] = initVarZ;
-  out["init_var_zp"] = initVarZp;
-  out["init_var_zpp"] = initVarZpp;
-  out["transition_noise_z"] = transitionNoiseZ;
-  out["transition_noise_zp"] = transitionNoiseZp;
-  out["transition_noise_zpp"] = transitionNoiseZpp;
+  for (const auto& kf : keyFields) out[kf.key] = this->*kf.field;
+  for (const auto& entry : perDof) {
+    nlohmann::json object = nlohmann::json::object();
+    object["default"] = out[entry.key];
+    for (const auto& [name, value] : entry.values) object[name] = value;
+    out[entry.key] = object;
+  }
 }
 
 Eigen::MatrixXd vanLoanPlantNoise(int f, double qa, double qb, double dt) {
+  return vanLoanPlantNoise(Eigen::VectorXd::Constant(f, qa), Eigen::VectorXd::Constant(f, qb), dt);
+}
+
+Eigen::MatrixXd vanLoanPlantNoise(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb, double dt) {
+  const auto f = qa.size();
   Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(2 * f, 2 * f);
-  for (int i = 0; i < f; ++i) {
-    Q(i, i) = qa * dt + qb * dt * dt * dt / 3.0;
-    Q(i, f + i) = Q(f + i, i) = qb * dt * dt / 2.0;
-    Q(f + i, f + i) = qb * dt;
+  for (Eigen::Index i = 0; i < f; ++i) {
+    Q(i, i) = qa[i] * dt + qb[i] * dt * dt * dt / 3.0;
+    Q(i, f + i) = Q(f + i, i) = qb[i] * dt * dt / 2.0;
+    Q(f + i, f + i) = qb[i] * dt;
   }
   return Q;
 }

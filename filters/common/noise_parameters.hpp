@@ -5,22 +5,51 @@
 /// matrix (continuous PSD, Van Loan, per-step variance). Defaults per mechanism and filter are
 /// the reference demo's (spec §6.16); any other model gets the class defaults.
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 
 #include "mbobs/json_reader.hpp"
+#include "mbobs/model.hpp"
 
 namespace mbobs::filters {
 
 struct NoiseParameters {
-  double initVarZ, initVarZp, initVarZpp;
-  double transitionNoiseZ, transitionNoiseZp, transitionNoiseZpp;
+  /// The value of every DOF (or, with per-DOF values, of every DOF not named).
+  double initVarZ = 0, initVarZp = 0, initVarZpp = 0;
+  double transitionNoiseZ = 0, transitionNoiseZp = 0, transitionNoiseZpp = 0;
+
+  /// Values given per DOF: a key written as an object {"<DOF name>": value, ...,
+  /// "default": value for the DOFs not named (optional)}. DOF names are the model's
+  /// independent coordinates (Model::coordinateNames at independentIndices()).
+  struct PerDof {
+    std::string key;       ///< "init_var_z", ...
+    std::string location;  ///< the reader's location of the key, for messages
+    std::vector<std::pair<std::string, double>> values;
+  };
+  std::vector<PerDof> perDof;
 
   /// Defaults of spec §6.16 for `filter` ("errorEKF", "CEKF", ...) on `model` ("fourbar", ...).
   static NoiseParameters defaultsFor(const std::string& filter, const std::string& model);
   /// Reads "init_var_z", "init_var_zp", "init_var_zpp", "transition_noise_z",
   /// "transition_noise_zp", "transition_noise_zpp" (all ≥ 0), keeping `defaults` for the rest.
-  static NoiseParameters read(JsonReader& reader, const NoiseParameters& defaults);
+  /// With `perDofKeys`, those keys may also be objects keyed by DOF name (see PerDof); any
+  /// other key given as an object is refused, naming the keys that accept one.
+  static NoiseParameters read(JsonReader& reader, const NoiseParameters& defaults,
+                              const std::vector<std::string>& perDofKeys = {});
+  /// The value of `key` for each DOF of `model` (size dofCount(), independentIndices() order).
+  /// Throws InputError ("<location>/<name>: ... is not a DOF of model ...; DOFs: ...") for a
+  /// name that is not one of the model's DOFs.
+  Eigen::VectorXd forDofs(const std::string& key, const Model& model) const;
+  /// The keys that filters with the state [z; ż] of the DOFs (errorEKF, DEKF, UKF) take per DOF.
+  static const std::vector<std::string>& dofStateKeys();
+  /// Their values per DOF (size dofCount()): P0 = diag(initVarZ, initVarZp), Van Loan PSDs qa, qb.
+  struct DofState {
+    Eigen::VectorXd initVarZ, initVarZp, qa, qb;
+  };
+  DofState dofState(const Model& model) const;
+  /// Scalars as numbers; per-DOF keys as objects (with "default"), so the result reads back.
   void writeTo(nlohmann::json& out) const;
 };
 
@@ -29,5 +58,7 @@ struct NoiseParameters {
 ///   [ (qa·dt + qb·dt³/3)·I   qb·dt²/2·I ]
 ///   [  qb·dt²/2·I            qb·dt·I    ]
 Eigen::MatrixXd vanLoanPlantNoise(int dofs, double qa, double qb, double dt);
+/// The same with a PSD per DOF (qa, qb of size dofs).
+Eigen::MatrixXd vanLoanPlantNoise(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb, double dt);
 
 }  // namespace mbobs::filters

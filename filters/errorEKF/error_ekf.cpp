@@ -13,7 +13,8 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   sensors_ = setup.sensors;
   dt_ = setup.dt;
   JsonReader reader(setup.parameters, "filter 'errorEKF' parameters");
-  const auto noise = NoiseParameters::read(reader, NoiseParameters::defaultsFor("errorEKF", model_->name()));
+  const auto noise = NoiseParameters::read(reader, NoiseParameters::defaultsFor("errorEKF", model_->name()),
+                                           NoiseParameters::dofStateKeys());
   const std::string formulation = reader.string("formulation", "ali3p");
   const std::string correction = reader.string("correction", "first_order");
   const std::string linearSolverName = reader.string("linear_solver", "auto");
@@ -31,6 +32,7 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
       excluded.push_back(list[i].get<std::string>());
     }
   }
+  const nlohmann::json headingVelocity = reader.has("heading_velocity") ? reader.value("heading_velocity") : nlohmann::json();
   reader.finish();
   if (startAcceleration != "zero" && startAcceleration != "given")
     throw InputError(reader.locationOf("start_acceleration") + ": expected \"zero\" or \"given\", got \"" +
@@ -86,6 +88,11 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   const int e = static_cast<int>(estimated_.size());
   if (e == 0) throw InputError(reader.locationOf("excluded_dofs") + ": every DOF is excluded");
   subset_ = e < f;
+  heading_ = HeadingVelocity();
+  if (!headingVelocity.is_null()) {
+    heading_.read(headingVelocity, reader.locationOf("heading_velocity"), *model_, estimated_);
+    resolved_["heading_velocity"] = heading_.resolved();
+  }
   state_ = setup.initial;
   if (formulation == "ali3p") {
     Ali3pOptions ali3p;
@@ -105,12 +112,13 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   update_ = std::make_unique<KalmanUpdate>(2 * e, p);
   update_->setGates(setup.gateChi2);
   update_->setSequential(updateMode == "sequential");
+  const auto perDof = estimatedNoise(noise.dofState(*model_));
   P_ = Eigen::MatrixXd::Zero(2 * e, 2 * e);
-  P_.diagonal().head(e).setConstant(noise.initVarZ);
-  P_.diagonal().tail(e).setConstant(noise.initVarZp);
+  P_.diagonal().head(e) = perDof.initVarZ;
+  P_.diagonal().tail(e) = perDof.initVarZp;
   F_ = Eigen::MatrixXd::Identity(2 * e, 2 * e);
   F_.topRightCorner(e, e).diagonal().setConstant(dt_);
-  Qd_ = vanLoanPlantNoise(e, noise.transitionNoiseZp, noise.transitionNoiseZpp, dt_);
+  Qd_ = vanLoanPlantNoise(perDof.qa, perDof.qb, dt_);
   Hfull_.resize(p, 2 * f);
   H_.resize(p, 2 * e);
   hzpp_.resize(p, f);
@@ -126,6 +134,19 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   zp_.resize(f);
   dq_.resize(n);
   health_ = {};
+}
+
+NoiseParameters::DofState ErrorEkf::estimatedNoise(const NoiseParameters::DofState& all) const {
+  const auto e = static_cast<Eigen::Index>(estimated_.size());
+  NoiseParameters::DofState out{Eigen::VectorXd(e), Eigen::VectorXd(e), Eigen::VectorXd(e), Eigen::VectorXd(e)};
+  for (Eigen::Index k = 0; k < e; ++k) {
+    const int j = estimated_[static_cast<std::size_t>(k)];
+    out.initVarZ[k] = all.initVarZ[j];
+    out.initVarZp[k] = all.initVarZp[j];
+    out.qa[k] = all.qa[j];
+    out.qb[k] = all.qb[j];
+  }
+  return out;
 }
 
 CovarianceLayout ErrorEkf::layout() const {
@@ -169,6 +190,7 @@ void ErrorEkf::step(const Measurement& measurement) {
   scratch_.noalias() = F_ * P_;
   P_.noalias() = scratch_ * F_.transpose();
   P_ += Qd_;
+  if (heading_.active()) heading_.predict(P_, state_, ind, dt_);
   // 3. Update with the readings at this instant, linearised at the predicted state. Without
   // acceleration sensors only R and ∂q̇/∂z enter H (the ∂q̈ terms are multiplied by hq̈ = 0).
   dx_.setZero();
@@ -182,6 +204,7 @@ void ErrorEkf::step(const Measurement& measurement) {
     sensors_->measure(state_.q, state_.qp, state_.qpp, predicted_);
     sensors_->jacobians(state_.q, state_.qp, state_.qpp, hq_, hqp_, hqpp_);
     derivatives_->independentJacobians(hq_, hqp_, hqpp_, Hfull_.leftCols(f), Hfull_.rightCols(f), hzpp_);
+    if (heading_.active()) heading_.addToJacobian(Hfull_, f, state_, ind);
     if (subset_) {
       const int e = static_cast<int>(estimated_.size());
       for (int k = 0; k < e; ++k) {
@@ -210,6 +233,7 @@ void ErrorEkf::step(const Measurement& measurement) {
   if (timing) lap(mark, phases_.update);
   // 4. Correction on the manifold, then the error is reset (implicitly: δx⁻ = 0 next step).
   gather(state_.qp, ind, zp_);
+  if (heading_.active()) heading_.turnVelocity(dxFull_, zp_);
   zp_ += dxFull_.tail(f);
   kinematics_->setTime(state_.t);
   if (positionProblemCorrection_) {

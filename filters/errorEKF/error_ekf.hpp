@@ -18,13 +18,17 @@
 /// the dynamics, and the state has 2(f − excluded) entries), "start_acceleration" ("zero": the
 /// first ALI3-P step assumes q̈ = 0 before it, as the reference | "given": it starts from the
 /// initial estimate's q̈, second-order accurate; the reference start excites the stiff modes of a
-/// model with tyres, whose trapezoidal ringing never decays). Supports FilterSetup::gateChi2.
+/// model with tyres, whose trapezoidal ringing never decays), "heading_velocity" ({"angle":
+/// DOF, "velocity": [DOF, DOF]}: a correction of the angle also turns that velocity, see
+/// heading_velocity.hpp). init_var_z, init_var_zp and the two transition noises may be objects
+/// keyed by DOF name (NoiseParameters::PerDof). Supports FilterSetup::gateChi2.
 ///
 /// Cost: without acceleration sensors the sensor Jacobians need only R and ∂q̇/∂z
 /// (KinematicDerivatives::computeVelocityLevel), so a step is one ALI3-P step plus O(n) work
 /// for a fixed number of DOFs and channels on the sparse path.
 #include <memory>
 
+#include "heading_velocity.hpp"
 #include "kalman_update.hpp"
 #include "mbobs/dynamics.hpp"
 #include "mbobs/filter.hpp"
@@ -66,6 +70,8 @@ private:
   bool positionProblemCorrection_ = false;
   bool subset_ = false;              // some DOFs excluded from the error state
   std::vector<int> estimated_;       // positions in independentIndices() of the estimated DOFs
+  HeadingVelocity heading_;          // "heading_velocity" (inactive by default)
+  NoiseParameters::DofState estimatedNoise(const NoiseParameters::DofState& all) const;
   bool accelerationSensors_ = false;
   bool phaseTiming_ = false;
   PhaseTimes phases_;

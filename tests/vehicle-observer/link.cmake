@@ -1,0 +1,7 @@
+# errorEKF on the vehicle through the runner's factory (the experiment file's model, sensors and
+# filter, created by name from the build tree's plugins, which are built first).
+target_link_libraries(${MBOBS_TEST_TARGET} PRIVATE mbobs_runner)
+foreach(plugin mbobs_vehicle mbobs_errorEKF mbobs_gps mbobs_imu mbobs_wheel_encoder)
+  add_dependencies(${MBOBS_TEST_TARGET} ${plugin})
+endforeach()
+target_compile_definitions(${MBOBS_TEST_TARGET} PRIVATE MBOBS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
