@@ -7,6 +7,38 @@
 #include "mbobs/json_reader.hpp"
 
 namespace mbobs::filters {
+namespace {
+// An optional array of coordinate names at `key`.
+std::vector<std::string> dofNameList(JsonReader& reader, const std::string& key) {
+  std::vector<std::string> names;
+  if (!reader.has(key)) return names;
+  const auto& list = reader.value(key);
+  if (!list.is_array()) throw InputError(reader.locationOf(key) + ": expected an array of coordinate names");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (!list[i].is_string())
+      throw InputError(reader.locationOf(key) + "/" + std::to_string(i) + ": expected a coordinate name (string)");
+    names.push_back(list[i].get<std::string>());
+  }
+  return names;
+}
+
+// The position in model.independentIndices() of the DOF `name`, entry i of `key`.
+int dofPosition(const JsonReader& reader, const Model& model, const std::string& key, std::size_t i,
+                const std::string& name) {
+  int coordinate = -1;
+  try {
+    coordinate = model.coordinateIndex(name);
+  } catch (const InputError& e) {
+    throw InputError(reader.locationOf(key) + "/" + std::to_string(i) + ": " + e.what());
+  }
+  const auto& independent = model.independentIndices();
+  const auto it = std::find(independent.begin(), independent.end(), coordinate);
+  if (it == independent.end())
+    throw InputError(reader.locationOf(key) + "/" + std::to_string(i) + ": '" + name +
+                     "' is not an independent coordinate (DOF) of model '" + model.name() + "'");
+  return static_cast<int>(it - independent.begin());
+}
+}  // namespace
 
 void ErrorEkf::initialize(const FilterSetup& setup) {
   model_ = setup.model;
@@ -20,23 +52,17 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   const std::string linearSolverName = reader.string("linear_solver", "auto");
   const std::string updateMode = reader.string("update", "batch");
   const std::string startAcceleration = reader.string("start_acceleration", "zero");
-  std::vector<std::string> excluded;
-  if (reader.has("excluded_dofs")) {
-    const auto& list = reader.value("excluded_dofs");
-    if (!list.is_array())
-      throw InputError(reader.locationOf("excluded_dofs") + ": expected an array of coordinate names");
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      if (!list[i].is_string())
-        throw InputError(reader.locationOf("excluded_dofs") + "/" + std::to_string(i) +
-                         ": expected a coordinate name (string)");
-      excluded.push_back(list[i].get<std::string>());
-    }
-  }
+  const std::string accelerationJacobian = reader.string("acceleration_jacobian", "kinematic");
+  const std::vector<std::string> excluded = dofNameList(reader, "excluded_dofs");
+  const std::vector<std::string> kinematicDofs = dofNameList(reader, "acceleration_kinematic_dofs");
   const nlohmann::json headingVelocity = reader.has("heading_velocity") ? reader.value("heading_velocity") : nlohmann::json();
   reader.finish();
   if (startAcceleration != "zero" && startAcceleration != "given")
     throw InputError(reader.locationOf("start_acceleration") + ": expected \"zero\" or \"given\", got \"" +
                      startAcceleration + "\"");
+  if (accelerationJacobian != "kinematic" && accelerationJacobian != "dynamic")
+    throw InputError(reader.locationOf("acceleration_jacobian") + ": expected \"kinematic\" or \"dynamic\", got \"" +
+                     accelerationJacobian + "\"");
   if (updateMode != "batch" && updateMode != "sequential")
     throw InputError(reader.locationOf("update") + ": expected \"batch\" or \"sequential\", got \"" +
                      updateMode + "\"");
@@ -60,6 +86,7 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   resolved_["linear_solver"] = linearSolverName;
   resolved_["update"] = updateMode;
   resolved_["start_acceleration"] = startAcceleration;
+  resolved_["acceleration_jacobian"] = accelerationJacobian;
   resolved_["excluded_dofs"] = excluded;
 
   const int n = model_->coordinateCount();
@@ -67,21 +94,9 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   const int p = sensors_->dimension();
   // The DOFs whose errors are estimated: all but the excluded ones (a DOF no sensor observes
   // makes its error variance grow without bound; it then just follows the dynamics).
-  const auto& independent = model_->independentIndices();
   std::vector<bool> keep(static_cast<std::size_t>(f), true);
-  for (std::size_t i = 0; i < excluded.size(); ++i) {
-    int coordinate = -1;
-    try {
-      coordinate = model_->coordinateIndex(excluded[i]);
-    } catch (const InputError& e) {
-      throw InputError(reader.locationOf("excluded_dofs") + "/" + std::to_string(i) + ": " + e.what());
-    }
-    const auto it = std::find(independent.begin(), independent.end(), coordinate);
-    if (it == independent.end())
-      throw InputError(reader.locationOf("excluded_dofs") + "/" + std::to_string(i) + ": '" + excluded[i] +
-                       "' is not an independent coordinate (DOF) of model '" + model_->name() + "'");
-    keep[static_cast<std::size_t>(it - independent.begin())] = false;
-  }
+  for (std::size_t i = 0; i < excluded.size(); ++i)
+    keep[static_cast<std::size_t>(dofPosition(reader, *model_, "excluded_dofs", i, excluded[i]))] = false;
   estimated_.clear();
   for (int j = 0; j < f; ++j)
     if (keep[static_cast<std::size_t>(j)]) estimated_.push_back(j);
@@ -108,6 +123,14 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   derivatives_ = std::make_unique<KinematicDerivatives>(*model_, kinematicsOptions);
   kinematics_ = std::make_unique<Kinematics>(*model_, kinematicsOptions);
   accelerationSensors_ = sensors_->dependsOnAcceleration();
+  dynamicAcceleration_ = accelerationSensors_ && accelerationJacobian == "dynamic";
+  if (dynamicAcceleration_) {
+    std::vector<int> kinematicOnly;
+    for (std::size_t i = 0; i < kinematicDofs.size(); ++i)
+      kinematicOnly.push_back(dofPosition(reader, *model_, "acceleration_kinematic_dofs", i, kinematicDofs[i]));
+    sensitivity_ = AccelerationSensitivity(*model_, kinematicOnly);
+  }
+  resolved_["acceleration_kinematic_dofs"] = kinematicDofs;
   phases_ = {};
   update_ = std::make_unique<KalmanUpdate>(2 * e, p);
   update_->setGates(setup.gateChi2);
@@ -204,6 +227,11 @@ void ErrorEkf::step(const Measurement& measurement) {
     sensors_->measure(state_.q, state_.qp, state_.qpp, predicted_);
     sensors_->jacobians(state_.q, state_.qp, state_.qpp, hq_, hqp_, hqpp_);
     derivatives_->independentJacobians(hq_, hqp_, hqpp_, Hfull_.leftCols(f), Hfull_.rightCols(f), hzpp_);
+    if (dynamicAcceleration_) {
+      sensitivity_.compute(state_.q, state_.qp, state_.t, derivatives_->R());
+      Hfull_.leftCols(f).noalias() += hzpp_ * sensitivity_.byPosition();
+      Hfull_.rightCols(f).noalias() += hzpp_ * sensitivity_.byVelocity();
+    }
     if (heading_.active()) heading_.addToJacobian(Hfull_, f, state_, ind);
     if (subset_) {
       const int e = static_cast<int>(estimated_.size());

@@ -20,14 +20,18 @@
 /// initial estimate's q̈, second-order accurate; the reference start excites the stiff modes of a
 /// model with tyres, whose trapezoidal ringing never decays), "heading_velocity" ({"angle":
 /// DOF, "velocity": [DOF, DOF]}: a correction of the angle also turns that velocity, see
-/// heading_velocity.hpp). init_var_z, init_var_zp and the two transition noises may be objects
+/// heading_velocity.hpp), "acceleration_jacobian" ("kinematic" | "dynamic": acceleration readings
+/// also see the state error through the forces, acceleration_sensitivity.hpp),
+/// "acceleration_kinematic_dofs" (DOF names without that position term). init_var_z, init_var_zp and the two transition noises may be objects
 /// keyed by DOF name (NoiseParameters::PerDof). Supports FilterSetup::gateChi2.
 ///
 /// Cost: without acceleration sensors the sensor Jacobians need only R and ∂q̇/∂z
 /// (KinematicDerivatives::computeVelocityLevel), so a step is one ALI3-P step plus O(n) work
-/// for a fixed number of DOFs and channels on the sparse path.
+/// for a fixed number of DOFs and channels on the sparse path. "acceleration_jacobian": "dynamic"
+/// adds K, C (dense n×n) and O(n²f) products at every step with acceleration readings.
 #include <memory>
 
+#include "acceleration_sensitivity.hpp"
 #include "heading_velocity.hpp"
 #include "kalman_update.hpp"
 #include "mbobs/dynamics.hpp"
@@ -71,6 +75,8 @@ private:
   bool subset_ = false;              // some DOFs excluded from the error state
   std::vector<int> estimated_;       // positions in independentIndices() of the estimated DOFs
   HeadingVelocity heading_;          // "heading_velocity" (inactive by default)
+  bool dynamicAcceleration_ = false;  // "acceleration_jacobian": "dynamic" with acceleration sensors
+  AccelerationSensitivity sensitivity_;
   NoiseParameters::DofState estimatedNoise(const NoiseParameters::DofState& all) const;
   bool accelerationSensors_ = false;
   bool phaseTiming_ = false;

@@ -1,6 +1,7 @@
 # errorEKF on the vehicle through the runner's factory (the experiment file's model, sensors and
 # filter, created by name from the build tree's plugins, which are built first).
-target_link_libraries(${MBOBS_TEST_TARGET} PRIVATE mbobs_runner)
+# The acceleration sensitivity is tested through errorEKF's static library.
+target_link_libraries(${MBOBS_TEST_TARGET} PRIVATE mbobs_runner mbobs_filter_errorEKF)
 foreach(plugin mbobs_vehicle mbobs_errorEKF mbobs_gps mbobs_imu mbobs_wheel_encoder)
   add_dependencies(${MBOBS_TEST_TARGET} ${plugin})
 endforeach()

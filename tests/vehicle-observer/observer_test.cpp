@@ -44,7 +44,7 @@ Figures drive(int set, double duration, double from, const nlohmann::json& chang
   const auto p = static_cast<Eigen::Index>(names.size());
   const int yaw = bad->coordinateIndex("yaw");
   Eigen::VectorXd yt(p), yu(p), yf(p), sf = Eigen::VectorXd::Zero(p), su = Eigen::VectorXd::Zero(p);
-  double yawFilter = 0.0, yawUncorrected = 0.0;
+  double yawFilter = 0.0, yawUncorrected = 0.0, horizontal = 0.0;
   const Eigen::Index steps = g.steps();
   double counted = 0.0;
   for (Eigen::Index i = 1; i <= steps; ++i) {
@@ -61,6 +61,7 @@ Figures drive(int set, double duration, double from, const nlohmann::json& chang
     sf += (yf - yt).cwiseAbs2();
     su += (yu - yt).cwiseAbs2();
     yawFilter += std::pow(s.q[yaw] - g.truth.q(i, yaw), 2);
+    horizontal += std::pow(s.q[0] - g.truth.q(i, 0), 2) + std::pow(s.q[1] - g.truth.q(i, 1), 2);
     yawUncorrected += std::pow(g.uncorrected.q(i, yaw) - g.truth.q(i, yaw), 2);
   }
   Figures out;
@@ -71,6 +72,7 @@ Figures drive(int set, double duration, double from, const nlohmann::json& chang
   }
   out.filter["yaw"] = std::sqrt(yawFilter / n);
   out.uncorrected["yaw"] = std::sqrt(yawUncorrected / n);
+  out.filter["horizontal_position"] = std::sqrt(horizontal / n);
   return out;
 }
 
@@ -118,4 +120,66 @@ TEST_CASE("vehicle observer: errorEKF on Hall + GPS estimates the heading and le
     CHECK(plain.filter.at("sideslip_rad") > 3 * sideslip);
     CHECK(meanOf(plain.filter, "tyre_load_") > load);
   }
+}
+
+TEST_CASE("vehicle observer: with the accelerometer's Jacobian through the dynamics the IMU helps",
+          "[vehicle][observer][imu]") {
+  const auto hall = drive(0, 8.0, 1.0, nlohmann::json::object());
+  const auto imu = drive(1, 8.0, 1.0, nlohmann::json::object());
+  const auto& r = imu.filter;
+  const auto& u = imu.uncorrected;
+  INFO("IMU set: position " << r.at("horizontal_position") << " (Hall + GPS " << hall.filter.at("horizontal_position")
+                            << "), sideslip " << r.at("sideslip_rad") << " (uncorrected " << u.at("sideslip_rad")
+                            << "), lateral acceleration " << r.at("lateral_acceleration_m_s2") << " ("
+                            << u.at("lateral_acceleration_m_s2") << "), travel " << meanOf(r, "suspension_") << " ("
+                            << meanOf(u, "suspension_") << "), tyre load " << meanOf(r, "tyre_load_") << " ("
+                            << meanOf(u, "tyre_load_") << ")");
+  CHECK(r.at("horizontal_position") < 0.25);
+  CHECK(r.at("sideslip_rad") < u.at("sideslip_rad"));
+  CHECK(r.at("lateral_acceleration_m_s2") < u.at("lateral_acceleration_m_s2"));
+  CHECK(meanOf(r, "suspension_") < meanOf(u, "suspension_"));
+  CHECK(meanOf(r, "tyre_load_") < meanOf(u, "tyre_load_"));
+  // The IMU adds to Hall + GPS: yaw rate and sideslip better than without it.
+  CHECK(r.at("yaw_rate_rad_s") < hall.filter.at("yaw_rate_rad_s"));
+  CHECK(r.at("sideslip_rad") < hall.filter.at("sideslip_rad"));
+
+  SECTION("with the kinematic Jacobian the force-model errors turn the car and load the tyres") {
+    const auto kinematic = drive(1, 8.0, 1.0, {{"acceleration_jacobian", "kinematic"}});
+    INFO("kinematic: sideslip " << kinematic.filter.at("sideslip_rad") << ", tyre load "
+                                << meanOf(kinematic.filter, "tyre_load_"));
+    CHECK(kinematic.filter.at("sideslip_rad") > 10 * r.at("sideslip_rad"));
+    CHECK(meanOf(kinematic.filter, "tyre_load_") > 2 * meanOf(r, "tyre_load_"));
+  }
+}
+
+TEST_CASE("vehicle observer: errorEKF's vehicle options refuse bad values, naming the key",
+          "[vehicle][observer]") {
+  auto e = mbobs::runner::readExperimentFile(std::string(MBOBS_TEST_SOURCE_DIR) + "/configs/vehicle-parking-lot.json");
+  StudyFactory factory(e, false);
+  const auto bad = factory.filterModel(0);
+  const auto sensors = factory.sensors(*bad, 1, StudyFactory::Side::filter);
+  auto setup = factory.filterSetup(*bad, sensors, 0, 1);
+  const nlohmann::json shipped = setup.parameters;
+  const auto refuses = [&](const nlohmann::json& change, const std::string& words) {
+    setup.parameters = shipped;
+    for (auto it = change.begin(); it != change.end(); ++it) setup.parameters[it.key()] = it.value();
+    auto filter = factory.filter(0);
+    INFO(change.dump());
+    CHECK_THROWS_WITH(filter->initialize(setup), Catch::Contains(words));
+  };
+  refuses({{"acceleration_jacobian", "exact"}}, "acceleration_jacobian: expected \"kinematic\" or \"dynamic\"");
+  refuses({{"acceleration_kinematic_dofs", {"x", "height"}}}, "acceleration_kinematic_dofs/1");
+  refuses({{"acceleration_kinematic_dofs", {"u_x"}}}, "not an independent coordinate");
+  refuses({{"heading_velocity", {{"angle", "yaw"}, {"velocity", {"x"}}}}}, "heading_velocity/velocity: expected two DOF names");
+  refuses({{"heading_velocity", {{"angle", "pitch"}, {"velocity", {"x", "y"}}}}},
+          "heading_velocity/angle: 'pitch' is not an estimated DOF");
+  refuses({{"heading_velocity", {{"angle", "yaw"}, {"velocity", {"x", "y"}}, {"frame", "body"}}}},
+          "heading_velocity/frame: unknown key");
+  refuses({{"transition_noise_zpp", {{"yaww", 1e-5}}}}, "did you mean 'yaw'?");
+  // The shipped parameters are accepted and read back.
+  setup.parameters = shipped;
+  auto filter = factory.filter(0);
+  filter->initialize(setup);
+  CHECK(filter->resolvedParameters()["heading_velocity"]["angle"] == "yaw");
+  CHECK(filter->resolvedParameters()["acceleration_jacobian"] == "dynamic");
 }
