@@ -13,6 +13,19 @@ namespace mbobs::vehicle {
 namespace {
 
 constexpr const char* kHeader = "t_s,steering_rad,drive_torque_Nm,brake_pressure_Pa";
+// The columns read, in the order of ManeuverInputs' storage; a file may order them freely and
+// carry other columns (a recorded log's sensor channels, notes), which are not read.
+constexpr const char* kColumns[4] = {"t_s", "steering_rad", "drive_torque_Nm", "brake_pressure_Pa"};
+
+// The cells of one line split at ',' (a trailing ',' gives a last empty cell).
+std::vector<std::string> cellsOf(const std::string& content) {
+  std::vector<std::string> cells;
+  std::stringstream row(content);
+  std::string cell;
+  while (std::getline(row, cell, ',')) cells.push_back(cell);
+  if (!content.empty() && content.back() == ',') cells.emplace_back();
+  return cells;
+}
 
 std::string trimmed(std::string s) {
   while (!s.empty() && (s.back() == '\r' || s.back() == ' ' || s.back() == '\t')) s.pop_back();
@@ -48,6 +61,8 @@ Maneuver Maneuver::fromText(const std::string& text, const std::string& name) {
   std::string line;
   int number = 0;
   bool header = false;
+  std::size_t width = 0;   // cells per row: the header's
+  std::size_t column[4];   // the cell index of each of kColumns
   int blankFrom = 0;  // first line of a run of blank lines (0: none pending)
   while (std::getline(in, line)) {
     ++number;
@@ -60,27 +75,37 @@ Maneuver Maneuver::fromText(const std::string& text, const std::string& name) {
     if (blankFrom != 0)
       throw InputError(name + ":" + std::to_string(blankFrom) + ": blank line inside the table");
     if (!header) {
-      if (content != kHeader)
-        throw InputError(where + "expected the header '" + std::string(kHeader) + "', got '" + content + "'");
+      std::vector<std::string> names = cellsOf(content);
+      for (auto& n : names) n = trimmed(n);
+      std::string missing;
+      for (int i = 0; i < 4; ++i) {
+        const auto first = std::find(names.begin(), names.end(), kColumns[i]);
+        if (first == names.end()) {
+          missing += (missing.empty() ? "'" : ", '") + std::string(kColumns[i]) + "'";
+          continue;
+        }
+        if (std::find(first + 1, names.end(), kColumns[i]) != names.end())
+          throw InputError(where + "column '" + kColumns[i] + "' appears twice in the header");
+        column[i] = static_cast<std::size_t>(first - names.begin());
+      }
+      if (!missing.empty())
+        throw InputError(where + "expected a header with the columns " + std::string(kHeader) +
+                         " (any order, other columns allowed); missing " + missing + " in '" + content + "'");
+      width = names.size();
       header = true;
       continue;
     }
-    std::vector<std::string> cells;
-    std::stringstream row(content);
-    std::string cell;
-    while (std::getline(row, cell, ',')) cells.push_back(cell);
-    if (!content.empty() && content.back() == ',') cells.emplace_back();
-    if (cells.size() != 4)
-      throw InputError(where + "expected 4 numbers (t_s,steering_rad,drive_torque_Nm,brake_pressure_Pa), got " +
-                       std::to_string(cells.size()) + " cells");
+    const std::vector<std::string> cells = cellsOf(content);
+    if (cells.size() != width)
+      throw InputError(where + "expected " + std::to_string(width) + " cells as in the header, got " +
+                       std::to_string(cells.size()));
     double v[4];
-    static const char* columns[4] = {"t_s", "steering_rad", "drive_torque_Nm", "brake_pressure_Pa"};
     for (int i = 0; i < 4; ++i)
-      if (!parseNumber(cells[static_cast<std::size_t>(i)], v[i]))
-        throw InputError(where + "column " + columns[i] + ": expected a finite number, got '" +
-                         trimmed(cells[static_cast<std::size_t>(i)]) + "'");
+      if (!parseNumber(cells[column[i]], v[i]))
+        throw InputError(where + "column " + kColumns[i] + ": expected a finite number, got '" +
+                         trimmed(cells[column[i]]) + "'");
     if (!m.t_.empty() && !(v[0] > m.t_.back()))
-      throw InputError(where + "times must increase strictly (" + trimmed(cells[0]) + " after " +
+      throw InputError(where + "times must increase strictly (" + trimmed(cells[column[0]]) + " after " +
                        std::to_string(m.t_.back()) + ")");
     if (v[3] < 0.0) throw InputError(where + "column brake_pressure_Pa: expected a pressure >= 0");
     m.t_.push_back(v[0]);

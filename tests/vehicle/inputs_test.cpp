@@ -70,13 +70,39 @@ TEST_CASE("maneuver: linear interpolation with the right-hand slope, held at the
   CHECK(none.at(3.0).driveTorque == 0.0);
 }
 
+TEST_CASE("maneuver: the columns may come in any order, with others beside them", "[vehicle][maneuver]") {
+  const auto plain = Maneuver::fromText(kHeader + "0,0.1,10,0\n2,0.3,50,1e5\n", "plain.csv");
+  // Reordered, with a recorded log's sensor columns (empty cells: no reading) and a note.
+  const auto log = Maneuver::fromText(
+      "brake_pressure_Pa,gps:chassis/0,t_s,note,drive_torque_Nm,steering_rad\n"
+      "0,,0,start,10,0.1\n"
+      "1e5,3.5,2,,50,0.3\n",
+      "log.csv");
+  for (const double t : {-1.0, 0.0, 0.5, 1.0, 2.0, 3.0}) {
+    const auto a = plain.at(t), b = log.at(t);
+    CHECK(a.steering == b.steering);
+    CHECK(a.steeringRate == b.steeringRate);
+    CHECK(a.driveTorque == b.driveTorque);
+    CHECK(a.brakePressure == b.brakePressure);
+  }
+  CHECK(log.at(1.0).driveTorque == Approx(30.0));
+  auto error = [](const std::string& text) { return errorOf([&] { Maneuver::fromText(text, "m.csv"); }); };
+  // Only the four columns are read: a bad cell elsewhere is not an error, one of them is.
+  CHECK(contains(error("t_s,x,steering_rad,drive_torque_Nm,brake_pressure_Pa\n0,?,0,zero,0\n"),
+                 "m.csv:2: column drive_torque_Nm: expected a finite number, got 'zero'"));
+}
+
 TEST_CASE("maneuver: strict reading names the file and line", "[vehicle][maneuver]") {
   auto error = [](const std::string& text) { return errorOf([&] { Maneuver::fromText(text, "m.csv"); }); };
   CHECK(contains(error(""), "m.csv: empty maneuver file"));
-  CHECK(contains(error("t,steering,torque,pressure\n0,0,0,0\n"), "m.csv:1: expected the header"));
+  CHECK(contains(error("t,steering,torque,pressure\n0,0,0,0\n"), "m.csv:1: expected a header with the columns"));
+  CHECK(contains(error("t_s,steering_rad,brake_pressure_Pa\n0,0,0\n"), "missing 'drive_torque_Nm' in"));
+  CHECK(contains(error("t_s,steering,torque,brake_pressure_Pa\n0,0,0,0\n"),
+                 "missing 'steering_rad', 'drive_torque_Nm'"));
+  CHECK(contains(error(kHeader.substr(0, kHeader.size() - 1) + ",t_s\n0,0,0,0,0\n"), "column 't_s' appears twice"));
   CHECK(contains(error(kHeader), "m.csv: the maneuver has a header but no rows"));
-  CHECK(contains(error(kHeader + "0,0,0,0\n1,0,0\n"), "m.csv:3: expected 4 numbers"));
-  CHECK(contains(error(kHeader + "0,0,0,0\n1,0,0,0,\n"), "m.csv:3: expected 4 numbers"));
+  CHECK(contains(error(kHeader + "0,0,0,0\n1,0,0\n"), "m.csv:3: expected 4 cells as in the header, got 3"));
+  CHECK(contains(error(kHeader + "0,0,0,0\n1,0,0,0,\n"), "m.csv:3: expected 4 cells as in the header, got 5"));
   CHECK(contains(error(kHeader + "0,0,x,0\n"), "m.csv:2: column drive_torque_Nm: expected a finite number, got 'x'"));
   CHECK(contains(error(kHeader + "0,nan,0,0\n"), "m.csv:2: column steering_rad"));
   CHECK(contains(error(kHeader + "0,0,0,0\n0,0,0,0\n"), "m.csv:3: times must increase strictly"));
