@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <utility>
 
 #include "mbobs/index_ops.hpp"
 #include "mbobs/json_reader.hpp"
@@ -123,13 +124,11 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   derivatives_ = std::make_unique<KinematicDerivatives>(*model_, kinematicsOptions);
   kinematics_ = std::make_unique<Kinematics>(*model_, kinematicsOptions);
   accelerationSensors_ = sensors_->dependsOnAcceleration();
+  std::vector<int> kinematicOnly;  // checked whether or not a sensor reads accelerations
+  for (std::size_t i = 0; i < kinematicDofs.size(); ++i)
+    kinematicOnly.push_back(dofPosition(reader, *model_, "acceleration_kinematic_dofs", i, kinematicDofs[i]));
   dynamicAcceleration_ = accelerationSensors_ && accelerationJacobian == "dynamic";
-  if (dynamicAcceleration_) {
-    std::vector<int> kinematicOnly;
-    for (std::size_t i = 0; i < kinematicDofs.size(); ++i)
-      kinematicOnly.push_back(dofPosition(reader, *model_, "acceleration_kinematic_dofs", i, kinematicDofs[i]));
-    sensitivity_ = AccelerationSensitivity(*model_, kinematicOnly);
-  }
+  if (dynamicAcceleration_) sensitivity_ = AccelerationSensitivity(*model_, std::move(kinematicOnly));
   resolved_["acceleration_kinematic_dofs"] = kinematicDofs;
   phases_ = {};
   update_ = std::make_unique<KalmanUpdate>(2 * e, p);

@@ -170,6 +170,13 @@ TEST_CASE("vehicle observer: errorEKF's vehicle options refuse bad values, namin
   refuses({{"acceleration_jacobian", "exact"}}, "acceleration_jacobian: expected \"kinematic\" or \"dynamic\"");
   refuses({{"acceleration_kinematic_dofs", {"x", "height"}}}, "acceleration_kinematic_dofs/1");
   refuses({{"acceleration_kinematic_dofs", {"u_x"}}}, "not an independent coordinate");
+  {  // also where no sensor reads accelerations (Hall + GPS)
+    const auto hallSensors = factory.sensors(*bad, 0, StudyFactory::Side::filter);
+    auto hall = factory.filterSetup(*bad, hallSensors, 0, 0);
+    hall.parameters["acceleration_kinematic_dofs"] = {"height"};
+    auto filter = factory.filter(0);
+    CHECK_THROWS_WITH(filter->initialize(hall), Catch::Contains("acceleration_kinematic_dofs/0"));
+  }
   refuses({{"heading_velocity", {{"angle", "yaw"}, {"velocity", {"x"}}}}}, "heading_velocity/velocity: expected two DOF names");
   refuses({{"heading_velocity", {{"angle", "pitch"}, {"velocity", {"x", "y"}}}}},
           "heading_velocity/angle: 'pitch' is not an estimated DOF");
