@@ -2,39 +2,68 @@
 
 #include <algorithm>
 #include <chrono>
+#include <utility>
 
 #include "mbobs/index_ops.hpp"
 #include "mbobs/json_reader.hpp"
 
 namespace mbobs::filters {
+namespace {
+// An optional array of coordinate names at `key`.
+std::vector<std::string> dofNameList(JsonReader& reader, const std::string& key) {
+  std::vector<std::string> names;
+  if (!reader.has(key)) return names;
+  const auto& list = reader.value(key);
+  if (!list.is_array()) throw InputError(reader.locationOf(key) + ": expected an array of coordinate names");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (!list[i].is_string())
+      throw InputError(reader.locationOf(key) + "/" + std::to_string(i) + ": expected a coordinate name (string)");
+    names.push_back(list[i].get<std::string>());
+  }
+  return names;
+}
+
+// The position in model.independentIndices() of the DOF `name`, entry i of `key`.
+int dofPosition(const JsonReader& reader, const Model& model, const std::string& key, std::size_t i,
+                const std::string& name) {
+  int coordinate = -1;
+  try {
+    coordinate = model.coordinateIndex(name);
+  } catch (const InputError& e) {
+    throw InputError(reader.locationOf(key) + "/" + std::to_string(i) + ": " + e.what());
+  }
+  const auto& independent = model.independentIndices();
+  const auto it = std::find(independent.begin(), independent.end(), coordinate);
+  if (it == independent.end())
+    throw InputError(reader.locationOf(key) + "/" + std::to_string(i) + ": '" + name +
+                     "' is not an independent coordinate (DOF) of model '" + model.name() + "'");
+  return static_cast<int>(it - independent.begin());
+}
+}  // namespace
 
 void ErrorEkf::initialize(const FilterSetup& setup) {
   model_ = setup.model;
   sensors_ = setup.sensors;
   dt_ = setup.dt;
   JsonReader reader(setup.parameters, "filter 'errorEKF' parameters");
-  const auto noise = NoiseParameters::read(reader, NoiseParameters::defaultsFor("errorEKF", model_->name()));
+  const auto noise = NoiseParameters::read(reader, NoiseParameters::defaultsFor("errorEKF", model_->name()),
+                                           NoiseParameters::dofStateKeys());
   const std::string formulation = reader.string("formulation", "ali3p");
   const std::string correction = reader.string("correction", "first_order");
   const std::string linearSolverName = reader.string("linear_solver", "auto");
   const std::string updateMode = reader.string("update", "batch");
   const std::string startAcceleration = reader.string("start_acceleration", "zero");
-  std::vector<std::string> excluded;
-  if (reader.has("excluded_dofs")) {
-    const auto& list = reader.value("excluded_dofs");
-    if (!list.is_array())
-      throw InputError(reader.locationOf("excluded_dofs") + ": expected an array of coordinate names");
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      if (!list[i].is_string())
-        throw InputError(reader.locationOf("excluded_dofs") + "/" + std::to_string(i) +
-                         ": expected a coordinate name (string)");
-      excluded.push_back(list[i].get<std::string>());
-    }
-  }
+  const std::string accelerationJacobian = reader.string("acceleration_jacobian", "kinematic");
+  const std::vector<std::string> excluded = dofNameList(reader, "excluded_dofs");
+  const std::vector<std::string> kinematicDofs = dofNameList(reader, "acceleration_kinematic_dofs");
+  const nlohmann::json headingVelocity = reader.has("heading_velocity") ? reader.value("heading_velocity") : nlohmann::json();
   reader.finish();
   if (startAcceleration != "zero" && startAcceleration != "given")
     throw InputError(reader.locationOf("start_acceleration") + ": expected \"zero\" or \"given\", got \"" +
                      startAcceleration + "\"");
+  if (accelerationJacobian != "kinematic" && accelerationJacobian != "dynamic")
+    throw InputError(reader.locationOf("acceleration_jacobian") + ": expected \"kinematic\" or \"dynamic\", got \"" +
+                     accelerationJacobian + "\"");
   if (updateMode != "batch" && updateMode != "sequential")
     throw InputError(reader.locationOf("update") + ": expected \"batch\" or \"sequential\", got \"" +
                      updateMode + "\"");
@@ -58,6 +87,7 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   resolved_["linear_solver"] = linearSolverName;
   resolved_["update"] = updateMode;
   resolved_["start_acceleration"] = startAcceleration;
+  resolved_["acceleration_jacobian"] = accelerationJacobian;
   resolved_["excluded_dofs"] = excluded;
 
   const int n = model_->coordinateCount();
@@ -65,27 +95,20 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   const int p = sensors_->dimension();
   // The DOFs whose errors are estimated: all but the excluded ones (a DOF no sensor observes
   // makes its error variance grow without bound; it then just follows the dynamics).
-  const auto& independent = model_->independentIndices();
   std::vector<bool> keep(static_cast<std::size_t>(f), true);
-  for (std::size_t i = 0; i < excluded.size(); ++i) {
-    int coordinate = -1;
-    try {
-      coordinate = model_->coordinateIndex(excluded[i]);
-    } catch (const InputError& e) {
-      throw InputError(reader.locationOf("excluded_dofs") + "/" + std::to_string(i) + ": " + e.what());
-    }
-    const auto it = std::find(independent.begin(), independent.end(), coordinate);
-    if (it == independent.end())
-      throw InputError(reader.locationOf("excluded_dofs") + "/" + std::to_string(i) + ": '" + excluded[i] +
-                       "' is not an independent coordinate (DOF) of model '" + model_->name() + "'");
-    keep[static_cast<std::size_t>(it - independent.begin())] = false;
-  }
+  for (std::size_t i = 0; i < excluded.size(); ++i)
+    keep[static_cast<std::size_t>(dofPosition(reader, *model_, "excluded_dofs", i, excluded[i]))] = false;
   estimated_.clear();
   for (int j = 0; j < f; ++j)
     if (keep[static_cast<std::size_t>(j)]) estimated_.push_back(j);
   const int e = static_cast<int>(estimated_.size());
   if (e == 0) throw InputError(reader.locationOf("excluded_dofs") + ": every DOF is excluded");
   subset_ = e < f;
+  heading_ = HeadingVelocity();
+  if (!headingVelocity.is_null()) {
+    heading_.read(headingVelocity, reader.locationOf("heading_velocity"), *model_, estimated_);
+    resolved_["heading_velocity"] = heading_.resolved();
+  }
   state_ = setup.initial;
   if (formulation == "ali3p") {
     Ali3pOptions ali3p;
@@ -101,16 +124,23 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   derivatives_ = std::make_unique<KinematicDerivatives>(*model_, kinematicsOptions);
   kinematics_ = std::make_unique<Kinematics>(*model_, kinematicsOptions);
   accelerationSensors_ = sensors_->dependsOnAcceleration();
+  std::vector<int> kinematicOnly;  // checked whether or not a sensor reads accelerations
+  for (std::size_t i = 0; i < kinematicDofs.size(); ++i)
+    kinematicOnly.push_back(dofPosition(reader, *model_, "acceleration_kinematic_dofs", i, kinematicDofs[i]));
+  dynamicAcceleration_ = accelerationSensors_ && accelerationJacobian == "dynamic";
+  if (dynamicAcceleration_) sensitivity_ = AccelerationSensitivity(*model_, std::move(kinematicOnly));
+  resolved_["acceleration_kinematic_dofs"] = kinematicDofs;
   phases_ = {};
   update_ = std::make_unique<KalmanUpdate>(2 * e, p);
   update_->setGates(setup.gateChi2);
   update_->setSequential(updateMode == "sequential");
+  const auto perDof = estimatedNoise(noise.dofState(*model_));
   P_ = Eigen::MatrixXd::Zero(2 * e, 2 * e);
-  P_.diagonal().head(e).setConstant(noise.initVarZ);
-  P_.diagonal().tail(e).setConstant(noise.initVarZp);
+  P_.diagonal().head(e) = perDof.initVarZ;
+  P_.diagonal().tail(e) = perDof.initVarZp;
   F_ = Eigen::MatrixXd::Identity(2 * e, 2 * e);
   F_.topRightCorner(e, e).diagonal().setConstant(dt_);
-  Qd_ = vanLoanPlantNoise(e, noise.transitionNoiseZp, noise.transitionNoiseZpp, dt_);
+  Qd_ = vanLoanPlantNoise(perDof.qa, perDof.qb, dt_);
   Hfull_.resize(p, 2 * f);
   H_.resize(p, 2 * e);
   hzpp_.resize(p, f);
@@ -126,6 +156,19 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   zp_.resize(f);
   dq_.resize(n);
   health_ = {};
+}
+
+NoiseParameters::DofState ErrorEkf::estimatedNoise(const NoiseParameters::DofState& all) const {
+  const auto e = static_cast<Eigen::Index>(estimated_.size());
+  NoiseParameters::DofState out{Eigen::VectorXd(e), Eigen::VectorXd(e), Eigen::VectorXd(e), Eigen::VectorXd(e)};
+  for (Eigen::Index k = 0; k < e; ++k) {
+    const int j = estimated_[static_cast<std::size_t>(k)];
+    out.initVarZ[k] = all.initVarZ[j];
+    out.initVarZp[k] = all.initVarZp[j];
+    out.qa[k] = all.qa[j];
+    out.qb[k] = all.qb[j];
+  }
+  return out;
 }
 
 CovarianceLayout ErrorEkf::layout() const {
@@ -169,6 +212,7 @@ void ErrorEkf::step(const Measurement& measurement) {
   scratch_.noalias() = F_ * P_;
   P_.noalias() = scratch_ * F_.transpose();
   P_ += Qd_;
+  if (heading_.active()) heading_.predict(P_, state_, ind, dt_);
   // 3. Update with the readings at this instant, linearised at the predicted state. Without
   // acceleration sensors only R and ∂q̇/∂z enter H (the ∂q̈ terms are multiplied by hq̈ = 0).
   dx_.setZero();
@@ -182,6 +226,12 @@ void ErrorEkf::step(const Measurement& measurement) {
     sensors_->measure(state_.q, state_.qp, state_.qpp, predicted_);
     sensors_->jacobians(state_.q, state_.qp, state_.qpp, hq_, hqp_, hqpp_);
     derivatives_->independentJacobians(hq_, hqp_, hqpp_, Hfull_.leftCols(f), Hfull_.rightCols(f), hzpp_);
+    if (dynamicAcceleration_) {
+      sensitivity_.compute(state_.q, state_.qp, state_.t, derivatives_->R());
+      Hfull_.leftCols(f).noalias() += hzpp_ * sensitivity_.byPosition();
+      Hfull_.rightCols(f).noalias() += hzpp_ * sensitivity_.byVelocity();
+    }
+    if (heading_.active()) heading_.addToJacobian(Hfull_, f, state_, ind);
     if (subset_) {
       const int e = static_cast<int>(estimated_.size());
       for (int k = 0; k < e; ++k) {
@@ -210,6 +260,7 @@ void ErrorEkf::step(const Measurement& measurement) {
   if (timing) lap(mark, phases_.update);
   // 4. Correction on the manifold, then the error is reset (implicitly: δx⁻ = 0 next step).
   gather(state_.qp, ind, zp_);
+  if (heading_.active()) heading_.turnVelocity(dxFull_, zp_);
   zp_ += dxFull_.tail(f);
   kinematics_->setTime(state_.t);
   if (positionProblemCorrection_) {

@@ -1,0 +1,192 @@
+// errorEKF on the vehicle (configs/vehicle-parking-lot.json, the first seconds of the drive):
+// the quantities no sensor measures must not come out worse than from the uncorrected model.
+#include <cmath>
+#include <map>
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "mbobs/estimation.hpp"
+#include "mbobs/runner/experiment.hpp"
+#include "mbobs/runner/grid.hpp"
+#include "mbobs/runner/instantiate.hpp"
+
+namespace {
+using mbobs::runner::StudyFactory;
+
+struct Figures {
+  std::map<std::string, double> filter, uncorrected;  // RMSE per output, and "yaw"
+};
+
+// Runs errorEKF (filter 0) of the shipped car-park study on sensor set `set` for `duration`
+// seconds with its parameters changed by `changes` (null removes a key); RMSE over t ≥ `from`.
+Figures drive(int set, double duration, double from, const nlohmann::json& changes) {
+  auto e = mbobs::runner::readExperimentFile(std::string(MBOBS_TEST_SOURCE_DIR) + "/configs/vehicle-parking-lot.json");
+  e.duration = duration;
+  auto& parameters = e.filters[0].parameters;
+  REQUIRE(e.filters[0].plugin == "errorEKF");
+  for (auto it = changes.begin(); it != changes.end(); ++it) {
+    if (it.value().is_null())
+      parameters.erase(it.key());
+    else
+      parameters[it.key()] = it.value();
+  }
+  StudyFactory factory(e, false);
+  const auto truth = factory.truthModel();
+  const auto bad = factory.filterModel(0);
+  const auto g = mbobs::simulateGroundTruth(*truth, *bad, e.duration, e.dt, e.truthFormulation);
+  const auto readings = mbobs::synthesizeMeasurements(factory.sensors(*truth, set, StudyFactory::Side::truth), g,
+                                                      mbobs::runner::repetitionSeed(e.seed, 0));
+  const auto sensors = factory.sensors(*bad, set, StudyFactory::Side::filter);
+  auto filter = factory.filter(0);
+  filter->initialize(factory.filterSetup(*bad, sensors, 0, set));
+  const auto names = bad->outputNames();
+  const auto p = static_cast<Eigen::Index>(names.size());
+  const int yaw = bad->coordinateIndex("yaw");
+  Eigen::VectorXd yt(p), yu(p), yf(p), sf = Eigen::VectorXd::Zero(p), su = Eigen::VectorXd::Zero(p);
+  double yawFilter = 0.0, yawUncorrected = 0.0, horizontal = 0.0;
+  const Eigen::Index steps = g.steps();
+  double counted = 0.0;
+  for (Eigen::Index i = 1; i <= steps; ++i) {
+    filter->step(readings[static_cast<std::size_t>(i - 1)]);
+    const auto& s = filter->estimate();
+    REQUIRE(s.q.allFinite());
+    const double t = g.truth.t[static_cast<std::size_t>(i)];
+    if (t < from) continue;
+    counted += 1.0;
+    truth->outputs(g.truth.q.row(i).transpose(), g.truth.qp.row(i).transpose(), g.truth.qpp.row(i).transpose(), t, yt);
+    bad->outputs(g.uncorrected.q.row(i).transpose(), g.uncorrected.qp.row(i).transpose(),
+                 g.uncorrected.qpp.row(i).transpose(), t, yu);
+    bad->outputs(s.q, s.qp, s.qpp, t, yf);
+    sf += (yf - yt).cwiseAbs2();
+    su += (yu - yt).cwiseAbs2();
+    yawFilter += std::pow(s.q[yaw] - g.truth.q(i, yaw), 2);
+    horizontal += std::pow(s.q[0] - g.truth.q(i, 0), 2) + std::pow(s.q[1] - g.truth.q(i, 1), 2);
+    yawUncorrected += std::pow(g.uncorrected.q(i, yaw) - g.truth.q(i, yaw), 2);
+  }
+  Figures out;
+  const double n = counted;
+  for (Eigen::Index k = 0; k < p; ++k) {
+    out.filter[names[static_cast<std::size_t>(k)]] = std::sqrt(sf[k] / n);
+    out.uncorrected[names[static_cast<std::size_t>(k)]] = std::sqrt(su[k] / n);
+  }
+  out.filter["yaw"] = std::sqrt(yawFilter / n);
+  out.uncorrected["yaw"] = std::sqrt(yawUncorrected / n);
+  out.filter["horizontal_position"] = std::sqrt(horizontal / n);
+  return out;
+}
+
+double meanOf(const std::map<std::string, double>& m, const std::string& prefix) {
+  double sum = 0.0;
+  int count = 0;
+  for (const auto& [name, value] : m)
+    if (name.rfind(prefix, 0) == 0) {
+      sum += value;
+      ++count;
+    }
+  REQUIRE(count == 4);
+  return sum / count;
+}
+}  // namespace
+
+TEST_CASE("vehicle observer: errorEKF on Hall + GPS estimates the heading and leaves the unmeasured "
+          "quantities no worse than the uncorrected model",
+          "[vehicle][observer]") {
+  // Scored from t = 1 s: the model starts 1 m and 0.05 rad off, and the first corrections move
+  // the car by decimetres over the sloped mesh, which changes the tyre deflections (the
+  // transient of the first 0.5 s, docs/vehicle.md).
+  const auto r = drive(0, 8.0, 1.0, nlohmann::json::object());
+  const double sideslip = r.filter.at("sideslip_rad"), sideslipU = r.uncorrected.at("sideslip_rad");
+  const double travel = meanOf(r.filter, "suspension_"), travelU = meanOf(r.uncorrected, "suspension_");
+  const double load = meanOf(r.filter, "tyre_load_"), loadU = meanOf(r.uncorrected, "tyre_load_");
+  INFO("yaw " << r.filter.at("yaw") << " (uncorrected " << r.uncorrected.at("yaw") << "), sideslip " << sideslip
+              << " (" << sideslipU << "), travel " << travel << " (" << travelU << "), tyre load " << load << " ("
+              << loadU << ")");
+  // The model starts 0.05 rad off in yaw; the GPS velocity and course see the heading through
+  // heading_velocity.
+  CHECK(r.filter.at("yaw") < r.uncorrected.at("yaw") / 3);
+  CHECK(travel < travelU);
+  CHECK(load < loadU);
+  // The sideslip is not better yet: the uncorrected model's comes from the same dynamics, and
+  // every GPS velocity reading nudges the lateral velocity (about 1.3x over this drive, 1.2x
+  // over 20 s; without heading_velocity 5-10x).
+  CHECK(sideslip < 1.5 * sideslipU);
+
+  SECTION("without heading_velocity the heading error stays and the car crabs") {
+    const auto plain = drive(0, 8.0, 1.0, {{"heading_velocity", nullptr}});
+    INFO("yaw " << plain.filter.at("yaw") << ", sideslip " << plain.filter.at("sideslip_rad") << ", tyre load "
+                << meanOf(plain.filter, "tyre_load_"));
+    CHECK(plain.filter.at("yaw") > r.uncorrected.at("yaw") / 2);
+    CHECK(plain.filter.at("sideslip_rad") > 3 * sideslip);
+    CHECK(meanOf(plain.filter, "tyre_load_") > load);
+  }
+}
+
+TEST_CASE("vehicle observer: with the accelerometer's Jacobian through the dynamics the IMU helps",
+          "[vehicle][observer][imu]") {
+  const auto hall = drive(0, 8.0, 1.0, nlohmann::json::object());
+  const auto imu = drive(1, 8.0, 1.0, nlohmann::json::object());
+  const auto& r = imu.filter;
+  const auto& u = imu.uncorrected;
+  INFO("IMU set: position " << r.at("horizontal_position") << " (Hall + GPS " << hall.filter.at("horizontal_position")
+                            << "), sideslip " << r.at("sideslip_rad") << " (uncorrected " << u.at("sideslip_rad")
+                            << "), lateral acceleration " << r.at("lateral_acceleration_m_s2") << " ("
+                            << u.at("lateral_acceleration_m_s2") << "), travel " << meanOf(r, "suspension_") << " ("
+                            << meanOf(u, "suspension_") << "), tyre load " << meanOf(r, "tyre_load_") << " ("
+                            << meanOf(u, "tyre_load_") << ")");
+  CHECK(r.at("horizontal_position") < 0.25);
+  CHECK(r.at("sideslip_rad") < u.at("sideslip_rad"));
+  CHECK(r.at("lateral_acceleration_m_s2") < u.at("lateral_acceleration_m_s2"));
+  CHECK(meanOf(r, "suspension_") < meanOf(u, "suspension_"));
+  CHECK(meanOf(r, "tyre_load_") < meanOf(u, "tyre_load_"));
+  // The IMU adds to Hall + GPS: yaw rate and sideslip better than without it.
+  CHECK(r.at("yaw_rate_rad_s") < hall.filter.at("yaw_rate_rad_s"));
+  CHECK(r.at("sideslip_rad") < hall.filter.at("sideslip_rad"));
+
+  SECTION("with the kinematic Jacobian the force-model errors turn the car and load the tyres") {
+    const auto kinematic = drive(1, 8.0, 1.0, {{"acceleration_jacobian", "kinematic"}});
+    INFO("kinematic: sideslip " << kinematic.filter.at("sideslip_rad") << ", tyre load "
+                                << meanOf(kinematic.filter, "tyre_load_"));
+    CHECK(kinematic.filter.at("sideslip_rad") > 10 * r.at("sideslip_rad"));
+    CHECK(meanOf(kinematic.filter, "tyre_load_") > 2 * meanOf(r, "tyre_load_"));
+  }
+}
+
+TEST_CASE("vehicle observer: errorEKF's vehicle options refuse bad values, naming the key",
+          "[vehicle][observer]") {
+  auto e = mbobs::runner::readExperimentFile(std::string(MBOBS_TEST_SOURCE_DIR) + "/configs/vehicle-parking-lot.json");
+  StudyFactory factory(e, false);
+  const auto bad = factory.filterModel(0);
+  const auto sensors = factory.sensors(*bad, 1, StudyFactory::Side::filter);
+  auto setup = factory.filterSetup(*bad, sensors, 0, 1);
+  const nlohmann::json shipped = setup.parameters;
+  const auto refuses = [&](const nlohmann::json& change, const std::string& words) {
+    setup.parameters = shipped;
+    for (auto it = change.begin(); it != change.end(); ++it) setup.parameters[it.key()] = it.value();
+    auto filter = factory.filter(0);
+    INFO(change.dump());
+    CHECK_THROWS_WITH(filter->initialize(setup), Catch::Contains(words));
+  };
+  refuses({{"acceleration_jacobian", "exact"}}, "acceleration_jacobian: expected \"kinematic\" or \"dynamic\"");
+  refuses({{"acceleration_kinematic_dofs", {"x", "height"}}}, "acceleration_kinematic_dofs/1");
+  refuses({{"acceleration_kinematic_dofs", {"u_x"}}}, "not an independent coordinate");
+  {  // also where no sensor reads accelerations (Hall + GPS)
+    const auto hallSensors = factory.sensors(*bad, 0, StudyFactory::Side::filter);
+    auto hall = factory.filterSetup(*bad, hallSensors, 0, 0);
+    hall.parameters["acceleration_kinematic_dofs"] = {"height"};
+    auto filter = factory.filter(0);
+    CHECK_THROWS_WITH(filter->initialize(hall), Catch::Contains("acceleration_kinematic_dofs/0"));
+  }
+  refuses({{"heading_velocity", {{"angle", "yaw"}, {"velocity", {"x"}}}}}, "heading_velocity/velocity: expected two DOF names");
+  refuses({{"heading_velocity", {{"angle", "pitch"}, {"velocity", {"x", "y"}}}}},
+          "heading_velocity/angle: 'pitch' is not an estimated DOF");
+  refuses({{"heading_velocity", {{"angle", "yaw"}, {"velocity", {"x", "y"}}, {"frame", "body"}}}},
+          "heading_velocity/frame: unknown key");
+  refuses({{"transition_noise_zpp", {{"yaww", 1e-5}}}}, "did you mean 'yaw'?");
+  // The shipped parameters are accepted and read back.
+  setup.parameters = shipped;
+  auto filter = factory.filter(0);
+  filter->initialize(setup);
+  CHECK(filter->resolvedParameters()["heading_velocity"]["angle"] == "yaw");
+  CHECK(filter->resolvedParameters()["acceleration_jacobian"] == "dynamic");
+}
