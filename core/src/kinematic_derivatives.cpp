@@ -95,16 +95,31 @@ void KinematicDerivatives::rColumnJacobian(int i, MatrixRef out) {
   out = -out;
 }
 
+namespace {
+// out += h·B over the nonzero entries of h only: a sensor's row touches the few coordinates of
+// the bodies it is attached to, so this costs nnz(h)·f multiply-adds instead of rows·n·f.
+void addSparseProduct(ConstMatrixRef h, const Eigen::MatrixXd& B, MatrixRef out) {
+  for (Eigen::Index k = 0; k < h.cols(); ++k)
+    for (Eigen::Index r = 0; r < h.rows(); ++r) {
+      const double v = h(r, k);
+      if (v != 0.0) out.row(r) += v * B.row(k);
+    }
+}
+}  // namespace
+
 void KinematicDerivatives::independentJacobians(ConstMatrixRef hq, ConstMatrixRef hqp,
                                                 ConstMatrixRef hqpp, MatrixRef hz, MatrixRef hzp,
                                                 MatrixRef hzpp) const {
   const auto& R = kinematics_.R();
-  hz.noalias() = hq * R;
-  hz.noalias() += hqp * dqpDz_;
-  if (!velocityLevelOnly_) hz.noalias() += hqpp * dqppDz_;
-  hzp.noalias() = hqp * R;
-  if (!velocityLevelOnly_) hzp.noalias() += hqpp * dqppDzp_;
-  hzpp.noalias() = hqpp * R;
+  hz.setZero();
+  addSparseProduct(hq, R, hz);
+  addSparseProduct(hqp, dqpDz_, hz);
+  if (!velocityLevelOnly_) addSparseProduct(hqpp, dqppDz_, hz);
+  hzp.setZero();
+  addSparseProduct(hqp, R, hzp);
+  if (!velocityLevelOnly_) addSparseProduct(hqpp, dqppDzp_, hzp);
+  hzpp.setZero();
+  addSparseProduct(hqpp, R, hzpp);
 }
 
 }  // namespace mbobs

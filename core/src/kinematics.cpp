@@ -190,15 +190,18 @@ void Kinematics::factorizeAt(ConstVectorRef q) {
   factorize();
 }
 
-PositionSolveReport Kinematics::solvePosition(VectorRef q) {
+PositionSolveReport Kinematics::newtonPosition(VectorRef q, double tolerance, int maxIterations,
+                                               bool refactorize) {
   const auto& dep = model_.dependentIndices();
   PositionSolveReport report;
   model_.constraints(q, phi_);
   phi_ -= b_;
   report.residualNorm = phi_.norm();
-  while (!(report.residualNorm <= options_.tolerance) && report.iterations < options_.maxIterations) {
-    evaluateJacobian(q);
-    factorize();
+  while (!(report.residualNorm <= tolerance) && report.iterations < maxIterations) {
+    if (refactorize) {
+      evaluateJacobian(q);
+      factorize();
+    }
     rhs_ = -phi_;
     solveDependent(rhs_, delta_);
     scatterAdd(delta_, dep, q);
@@ -207,9 +210,18 @@ PositionSolveReport Kinematics::solvePosition(VectorRef q) {
     report.residualNorm = phi_.norm();
     ++report.iterations;
   }
-  report.converged = report.residualNorm <= options_.tolerance;
+  report.converged = report.residualNorm <= tolerance;
+  return report;
+}
+
+PositionSolveReport Kinematics::solvePosition(VectorRef q) {
+  const auto report = newtonPosition(q, options_.tolerance, options_.maxIterations, true);
   setConfiguration(q);
   return report;
+}
+
+PositionSolveReport Kinematics::projectPosition(VectorRef q, double tolerance, int maxIterations) {
+  return newtonPosition(q, tolerance, maxIterations, false);
 }
 
 void Kinematics::solveVelocity(ConstVectorRef zp, VectorRef qp) {

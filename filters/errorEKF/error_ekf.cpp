@@ -47,10 +47,12 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   if (formulation != "ali3p" && formulation != "matrixr")
     throw InputError(reader.locationOf("formulation") + ": expected \"ali3p\" or \"matrixr\", got \"" +
                      formulation + "\"");
-  if (correction != "first_order" && correction != "position_problem")
+  if (correction != "first_order" && correction != "projected" && correction != "position_problem")
     throw InputError(reader.locationOf("correction") +
-                     ": expected \"first_order\" or \"position_problem\", got \"" + correction + "\"");
+                     ": expected \"first_order\", \"projected\" or \"position_problem\", got \"" + correction +
+                     "\"");
   positionProblemCorrection_ = correction == "position_problem";
+  projectedCorrection_ = correction == "projected";
   resolved_ = nlohmann::json::object();
   noise.writeTo(resolved_);
   resolved_["formulation"] = formulation;
@@ -108,8 +110,6 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   P_ = Eigen::MatrixXd::Zero(2 * e, 2 * e);
   P_.diagonal().head(e).setConstant(noise.initVarZ);
   P_.diagonal().tail(e).setConstant(noise.initVarZp);
-  F_ = Eigen::MatrixXd::Identity(2 * e, 2 * e);
-  F_.topRightCorner(e, e).diagonal().setConstant(dt_);
   Qd_ = vanLoanPlantNoise(e, noise.transitionNoiseZp, noise.transitionNoiseZpp, dt_);
   Hfull_.resize(p, 2 * f);
   H_.resize(p, 2 * e);
@@ -143,6 +143,12 @@ CovarianceLayout ErrorEkf::layout() const {
 }
 
 namespace {
+// The projected correction: one modified-Newton step (Φd of the predicted state, no
+// refactorization), which leaves ‖Φ‖ = O(|δz|³); more steps converge only linearly (slowly on
+// long chains, whose Φd changes most with δz) and did not reduce the next ALI3-P step's Newton
+// iterations further in the benchmarks (bench/bench_steps.cpp), so one it is.
+constexpr double kProjectionTolerance = 1e-13;  // ‖Φ‖₂ below which the step is skipped (m²)
+constexpr int kProjectionIterations = 1;
 using PhaseClock = std::chrono::steady_clock;
 // Adds the time since `mark` to `total` (seconds) and moves `mark` to now.
 void lap(PhaseClock::time_point& mark, double& total) {
@@ -161,14 +167,22 @@ void ErrorEkf::step(const Measurement& measurement) {
   // 1. Multibody prediction of the filter's model.
   const auto report = stepper_->step(state_, dt_);
   if (!report.converged) ++health_.nonConvergedIterations;
-  if (timing) {
-    lap(mark, phases_.dynamics);
-    phases_.dynamicsIterations += report.iterations;
+  phases_.dynamicsIterations += report.iterations;
+  if (timing) lap(mark, phases_.dynamics);
+  // 2. Error-state prediction: δx⁻ = 0, P⁻ = F P Fᵀ + Qd. With F = [I Δt·I; 0 I] and P in
+  // blocks [A B; C D] (e × e each), F P Fᵀ = [(A + Δt C) + Δt (B + Δt D), B + Δt D; C + Δt D, D]:
+  // O(e²) instead of two O(e³) products (the same sums in the same order).
+  {
+    const int e = static_cast<int>(estimated_.size());
+    auto A = P_.topLeftCorner(e, e);
+    auto B = P_.topRightCorner(e, e);
+    auto C = P_.bottomLeftCorner(e, e);
+    const auto D = P_.bottomRightCorner(e, e);
+    A = (A + dt_ * C) + dt_ * (B + dt_ * D);
+    B += dt_ * D;
+    C += dt_ * D;
+    P_ += Qd_;
   }
-  // 2. Error-state prediction: δx⁻ = 0, P⁻ = F P Fᵀ + Qd.
-  scratch_.noalias() = F_ * P_;
-  P_.noalias() = scratch_ * F_.transpose();
-  P_ += Qd_;
   // 3. Update with the readings at this instant, linearised at the predicted state. Without
   // acceleration sensors only R and ∂q̇/∂z enter H (the ∂q̈ terms are multiplied by hq̈ = 0).
   dx_.setZero();
@@ -209,6 +223,29 @@ void ErrorEkf::step(const Measurement& measurement) {
   if (!isPositiveDefinite(P_, scratch_)) ++health_.notPositiveDefinite;
   if (timing) lap(mark, phases_.update);
   // 4. Correction on the manifold, then the error is reset (implicitly: δx⁻ = 0 next step).
+  if (projectedCorrection_) {
+    // Everything at the predicted state q_MB, one factorization of Φd per step (the one R and
+    // ∂q̇/∂z were computed with); without readings δx = 0 and the prediction stands.
+    if (measurement.any()) {
+      // q = q_MB + R δz violates Φ = 0 at second order in δz; a Newton step on the dependent
+      // coordinates with Φd(q_MB), O(δz) away from Φd(q), leaves O(δz³), so the next ALI3-P
+      // step starts (nearly) on the manifold as the bare simulation does: its first iteration
+      // no longer has to restore the constraints. Two constraint evaluations and one solve.
+      dq_.noalias() = derivatives_->R() * dxFull_.head(f);
+      state_.q += dq_;
+      // (Not converged to the tolerance in one step is the normal case, not a health event.)
+      derivatives_->kinematics().projectPosition(state_.q, kProjectionTolerance, kProjectionIterations);
+      // The velocity problem at the corrected q to first order: q̇(q_MB + R δz, ż + δż) =
+      // q̇_MB + R δż + ∂q̇/∂z δz + O(δx²); the independent entries are ż + δż exactly.
+      state_.qp.noalias() += derivatives_->R() * dxFull_.tail(f);
+      state_.qp.noalias() += derivatives_->velocityByPosition() * dxFull_.head(f);
+    }
+    if (timing) {
+      lap(mark, phases_.correction);
+      ++phases_.steps;
+    }
+    return;
+  }
   gather(state_.qp, ind, zp_);
   zp_ += dxFull_.tail(f);
   kinematics_->setTime(state_.t);

@@ -8,7 +8,10 @@
 /// estimates the error from the readings; the simulation is corrected on the manifold and the
 /// error reset to zero. Parameters (JSON): the NoiseParameters keys (init_var_z, init_var_zp,
 /// transition_noise_zp, transition_noise_zpp are used), "formulation" ("ali3p" | "matrixr"),
-/// "correction" ("first_order": q += R δz as the reference | "position_problem": z += δz then
+/// "correction" ("first_order": q += R δz as the reference | "projected": q += R δz, one Newton
+/// step back onto Φ = 0 and q̇ += R δż + ∂q̇/∂z δz, all with the Φd factorized at the predicted
+/// state, nothing at steps without readings: one factorization a step and no extra ALI3-P
+/// iteration, equal to the reference to first order in δx | "position_problem": z += δz then
 /// the position problem, for large corrections such as GPS fixes), "linear_solver" ("auto" |
 /// "dense" | "sparse": the linear algebra of ALI3-P's tangent matrix and of the kinematics; auto
 /// is dense on the linkages and sparse on large models with a sparse structure), "update"
@@ -42,7 +45,7 @@ public:
   struct PhaseTimes {
     double dynamics = 0.0, jacobians = 0.0, update = 0.0, correction = 0.0;
     long steps = 0;
-    long dynamicsIterations = 0;  ///< Newton iterations of the multibody steps timed
+    long dynamicsIterations = 0;  ///< Newton iterations of the multibody steps (counted always)
   };
   void setPhaseTiming(bool on) { phaseTiming_ = on; }
   const PhaseTimes& phaseTimes() const { return phases_; }
@@ -64,6 +67,7 @@ private:
   const SensorSet* sensors_ = nullptr;
   double dt_ = 0.0;
   bool positionProblemCorrection_ = false;
+  bool projectedCorrection_ = false;
   bool subset_ = false;              // some DOFs excluded from the error state
   std::vector<int> estimated_;       // positions in independentIndices() of the estimated DOFs
   bool accelerationSensors_ = false;
@@ -75,7 +79,7 @@ private:
   std::unique_ptr<KinematicDerivatives> derivatives_;
   std::unique_ptr<Kinematics> kinematics_;
   std::unique_ptr<KalmanUpdate> update_;
-  Eigen::MatrixXd P_, F_, Qd_, Hfull_, H_, hzpp_, hq_, hqp_, hqpp_, scratch_;
+  Eigen::MatrixXd P_, Qd_, Hfull_, H_, hzpp_, hq_, hqp_, hqpp_, scratch_;
   Eigen::VectorXd variance_, predicted_, innovation_, dx_, dxFull_, zp_, dq_;
   FilterHealth health_;
 };

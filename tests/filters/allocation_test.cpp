@@ -108,7 +108,7 @@ TEST_CASE("no filter step allocates memory", "[filters][allocation]") {
 }
 
 #ifdef HAVE_MBOBS_FILTER_ERROREKF
-TEST_CASE("errorEKF's sequential updates, gates and excluded DOFs allocate nothing either",
+TEST_CASE("errorEKF's sequential updates, gates, excluded DOFs and every correction allocate nothing",
           "[filters][allocation]") {
   if (!MBOBS_COUNT_ALLOCATIONS) {
     WARN("allocation counting is disabled under AddressSanitizer");
@@ -122,7 +122,7 @@ TEST_CASE("errorEKF's sequential updates, gates and excluded DOFs allocate nothi
   const std::string second = names[static_cast<std::size_t>(protocol.filterModel->independentIndices()[1])];
   protocol.setup.gateChi2 = Eigen::VectorXd::Constant(2, 3.84);
   for (const char* update : {"batch", "sequential"})
-    for (const char* correction : {"first_order", "position_problem"}) {
+    for (const char* correction : {"first_order", "projected", "position_problem"}) {
       INFO(update << " " << correction);
       auto setup = protocol.setup;
       setup.parameters = {{"update", update}, {"correction", correction}, {"excluded_dofs", {second}}};

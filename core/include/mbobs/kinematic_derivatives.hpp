@@ -43,7 +43,8 @@ public:
   void rColumnJacobian(int i, MatrixRef out);
 
   /// Sensor Jacobians in independent coordinates from the full ones (rows × n each):
-  /// dh/dz = hq R + hq̇ ∂q̇/∂z + hq̈ ∂q̈/∂z, dh/dż = hq̇ R + hq̈ ∂q̈/∂ż, dh/dz̈ = hq̈ R.
+  /// dh/dz = hq R + hq̇ ∂q̇/∂z + hq̈ ∂q̈/∂z, dh/dż = hq̇ R + hq̈ ∂q̈/∂ż, dh/dz̈ = hq̈ R, summed over
+  /// the nonzero entries of hq, hq̇, hq̈ only (a sensor touches a few coordinates).
   void independentJacobians(ConstMatrixRef hq, ConstMatrixRef hqp, ConstMatrixRef hqpp,
                             MatrixRef hz, MatrixRef hzp, MatrixRef hzpp) const;
 

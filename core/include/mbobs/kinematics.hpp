@@ -63,6 +63,15 @@ public:
   /// that need only the velocity and acceleration problems and S at q (f solves fewer).
   void factorizeAt(ConstVectorRef q);
 
+  /// The position problem by modified Newton with the current factorization (Φd of the last
+  /// setConfiguration, factorizeAt or solvePosition, not refactorized): the dependent entries
+  /// of q move by −Φd⁻¹(Φ(q) − b(t)) until ‖Φ(q) − b‖₂ ≤ tolerance (units of the
+  /// constraints), at most maxIterations steps; the independent ones are kept. From a distance ε to the manifold with
+  /// Φd's configuration O(ε') away, each step multiplies the residual by O(ε + ε'): for a
+  /// filter's correction q + R δz with Φd at q, one step leaves O(|δz|³). The workspace stays at
+  /// the configuration it had. Does not throw on non-convergence: the report says so.
+  PositionSolveReport projectPosition(VectorRef q, double tolerance, int maxIterations);
+
   /// q̇ with the given independent velocities ż (f) at the current configuration.
   void solveVelocity(ConstVectorRef zp, VectorRef qp);
   /// q̈ with the given z̈ (f) at the current configuration and velocities qp.
@@ -86,6 +95,9 @@ public:
   const Eigen::VectorXd& configuration() const { return q_; }
 
 private:
+  /// Newton on the dependent coordinates until ‖Φ − b‖₂ ≤ tolerance; Φd re-evaluated and
+  /// refactorized at every iterate, or the current factorization kept (modified Newton).
+  PositionSolveReport newtonPosition(VectorRef q, double tolerance, int maxIterations, bool refactorize);
   void factorize();
   void evaluateJacobian(ConstVectorRef q);
   /// out = Φd⁻¹ rhs with the current factorization (out may be rhs).
