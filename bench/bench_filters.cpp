@@ -4,7 +4,8 @@
 //   sim/<model>               one ALI3-P step of the filter's model, the stepper errorEKF uses
 //                             ("ali3p": linear algebra chosen automatically)
 //   filter/<filter>/<model>   one filter step (prediction, update with the readings of that step,
-//                             correction), readings at every step
+//                             correction), readings at every step; errorEKF-projected is errorEKF
+//                             with the projected correction
 //   phases/errorEKF/<model>   the same errorEKF step with its phase timing on; counters give the
 //                             µs per step of dynamics, jacobians, update and correction, and the
 //                             Newton iterations per ALI3-P step inside the filter
@@ -17,7 +18,7 @@
 // readings), built once before timing; after 400 steps the filter is initialized again with the
 // timer paused, so every case times the same 2 s. Counters: n (coordinates), f (DOFs),
 // channels, allocs/step (heap allocations inside the timed steps), diverged (1 if the estimate
-// is not finite at the end).
+// is not finite at the end), iterations/step on the errorEKF cases.
 #include <cmath>
 #include <map>
 
@@ -96,9 +97,18 @@ void runFilter(benchmark::State& st, const bench::ModelSpec& spec, const bench::
     dynamicsIterations += p.dynamicsIterations;
   };
 #endif
+  mbobs::FilterSetup setup = sc->setup;
+  setup.parameters = filterSpec.parameters;
+  long iterations = 0;  // ALI3-P Newton iterations inside errorEKF (every variant)
+  auto countIterations = [&] {
+#ifdef HAVE_MBOBS_FILTER_ERROREKF
+    if (const auto* e = dynamic_cast<const mbobs::filters::ErrorEkf*>(filter.get()))
+      iterations += e->phaseTimes().dynamicsIterations;
+#endif
+  };
   auto start = [&] {
     filter = filterSpec.make();
-    filter->initialize(sc->setup);
+    filter->initialize(setup);
 #ifdef HAVE_MBOBS_FILTER_ERROREKF
     timed = phases ? dynamic_cast<mbobs::filters::ErrorEkf*>(filter.get()) : nullptr;
     if (timed) timed->setPhaseTiming(true);
@@ -110,6 +120,7 @@ void runFilter(benchmark::State& st, const bench::ModelSpec& spec, const bench::
     for (auto _ : st) {
       if (k == bench::kSteps) {
         st.PauseTiming();
+        countIterations();
 #ifdef HAVE_MBOBS_FILTER_ERROREKF
         collect();
 #endif
@@ -132,6 +143,11 @@ void runFilter(benchmark::State& st, const bench::ModelSpec& spec, const bench::
     return;
   }
   setSizeCounters(st, *sc);
+  countIterations();
+#ifdef HAVE_MBOBS_FILTER_ERROREKF
+  if (dynamic_cast<const mbobs::filters::ErrorEkf*>(filter.get()))
+    st.counters["iterations/step"] = benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
+#endif
   st.counters["allocs/step"] = benchmark::Counter(static_cast<double>(allocations), benchmark::Counter::kAvgIterations);
   st.counters["diverged"] = filter->estimate().q.allFinite() ? 0.0 : 1.0;
 #ifdef HAVE_MBOBS_FILTER_ERROREKF
@@ -147,29 +163,10 @@ void runFilter(benchmark::State& st, const bench::ModelSpec& spec, const bench::
 #endif
 }
 
-std::vector<bench::ModelSpec> models() {
-  auto out = bench::linkages();
-#ifdef HAVE_MBOBS_MODEL_NBAR_CHAIN
-  for (int links : {2, 4, 8, 16, 32, 64}) out.push_back(bench::nbarChain(links));
-#endif
-#ifdef HAVE_MBOBS_MODEL_PENDULUM_CHAIN
-  for (int links : {2, 4, 8, 16}) out.push_back(bench::pendulumChain(links));
-#endif
-  // The vehicle when its plugins are in the build (they are found at run time).
-  try {
-    mbobs::PluginRegistry::instance().discover();
-    bool found = false;
-    for (const auto& p : mbobs::PluginRegistry::instance().plugins()) found = found || p.name == "vehicle";
-    if (found) out.push_back(bench::vehicle());
-  } catch (const std::exception&) {
-  }
-  return out;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  const auto specs = models();
+  const auto specs = bench::benchmarkModels();
   const auto filterSpecs = bench::filters();
   for (const auto& spec : specs) {
     benchmark::RegisterBenchmark(("sim/" + spec.name).c_str(),

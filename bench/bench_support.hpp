@@ -172,6 +172,26 @@ inline std::vector<ModelSpec> linkages() {
   return out;
 }
 
+// Every model of bench_filters: the linkages, the closed chain at N = 2 … 64, the pendulum chain
+// at N = 2 … 16, and the vehicle when its plugin is found (in the build tree).
+inline std::vector<ModelSpec> benchmarkModels() {
+  auto out = linkages();
+#ifdef HAVE_MBOBS_MODEL_NBAR_CHAIN
+  for (int links : {2, 4, 8, 16, 32, 64}) out.push_back(nbarChain(links));
+#endif
+#ifdef HAVE_MBOBS_MODEL_PENDULUM_CHAIN
+  for (int links : {2, 4, 8, 16}) out.push_back(pendulumChain(links));
+#endif
+  try {
+    mbobs::PluginRegistry::instance().discover();
+    bool found = false;
+    for (const auto& p : mbobs::PluginRegistry::instance().plugins()) found = found || p.name == "vehicle";
+    if (found) out.push_back(vehicle());
+  } catch (const std::exception&) {
+  }
+  return out;
+}
+
 // ---- the estimation scenario of a model -----------------------------------------------------
 // Truth = the model; the filter's model = the model with the errors [gravity, initial
 // position] of the reference protocol; readings synthesized from the truth at every step.
@@ -204,12 +224,16 @@ struct Scenario {
 struct FilterSpec {
   std::string name;
   std::function<std::unique_ptr<mbobs::Filter>()> make;
+  nlohmann::json parameters = nlohmann::json::object();  ///< the filter's JSON parameters
 };
 
 inline std::vector<FilterSpec> filters() {
   std::vector<FilterSpec> out;
 #ifdef HAVE_MBOBS_FILTER_ERROREKF
   out.push_back({"errorEKF", [] { return std::make_unique<mbobs::filters::ErrorEkf>(); }});
+  // The projected correction (one Φd factorization a step, the state put back on the manifold).
+  out.push_back({"errorEKF-projected", [] { return std::make_unique<mbobs::filters::ErrorEkf>(); },
+                 {{"correction", "projected"}}});
 #endif
 #ifdef HAVE_MBOBS_FILTER_ERROREKF_FE
   out.push_back({"errorEKF_FE", [] { return std::make_unique<mbobs::filters::ErrorEkfFe>(); }});
