@@ -6,7 +6,8 @@
 
 namespace mbobs::cli {
 
-/// Throws InputError naming `path` (and line and column for a syntax error).
+/// Reads the file strictly (mbobs/json_text.hpp); throws InputError "OPTION: PATH: ..." (with
+/// line and column for a syntax error).
 nlohmann::json readJsonFile(const std::string& path, const std::string& option);
 
 }  // namespace mbobs::cli

@@ -13,6 +13,7 @@
 #include <unordered_map>
 
 #include "mbobs/json_reader.hpp"
+#include "mbobs/text.hpp"
 
 namespace mbobs {
 namespace {
@@ -29,29 +30,9 @@ std::string formatNumber(double x) {
   return std::string(buffer, result.ptr);
 }
 
-/// A cell or name as shown in a message: in double quotes, control and non-ASCII bytes
-/// escaped (a binary file must not print garbage on the terminal), long text cut.
-std::string quote(std::string_view text) {
-  std::string out = "\"";
-  const std::size_t shown = std::min(text.size(), kShownChars);
-  for (std::size_t i = 0; i < shown; ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += static_cast<char>(c);
-    } else if (c < 0x20 || c >= 0x7f) {
-      static const char hex[] = "0123456789abcdef";
-      out += "\\x";
-      out += hex[c >> 4];
-      out += hex[c & 15];
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  out += '"';
-  if (text.size() > shown) out += "... (" + toString(text.size()) + " bytes)";
-  return out;
-}
+/// A cell or name as shown in a message (control and non-ASCII bytes escaped: a binary file
+/// must not print garbage on the terminal; long text cut).
+std::string quote(std::string_view text) { return quoteBytes(text, kShownChars); }
 
 /// A column name as shown in a message (names are printable: checked in the header).
 std::string shownName(std::string_view name) {

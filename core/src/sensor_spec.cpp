@@ -6,6 +6,9 @@
 #include <string_view>
 #include <vector>
 
+#include "mbobs/json_text.hpp"
+#include "mbobs/text.hpp"
+
 namespace mbobs {
 namespace {
 
@@ -43,8 +46,8 @@ nlohmann::json parseValue(const std::string& text, std::string_view key, std::st
   if (value.empty()) malformed(text, "no value for '" + std::string(key) + "'");
   if (value.front() == '[') {
     try {
-      return nlohmann::json::parse(value);
-    } catch (const nlohmann::json::exception&) {
+      return parseStrictJson(value, "");
+    } catch (const InputError&) {
       malformed(text, "the value of '" + std::string(key) + "' is not a valid array");
     }
   }
@@ -79,6 +82,11 @@ std::vector<std::string_view> splitItems(const std::string& text, std::string_vi
 }  // namespace
 
 SensorSpec parseSensorSpec(const std::string& text) {
+  // Names and values go into JSON (messages, manifests), which holds only UTF-8 text.
+  if (const auto bad = invalidUtf8At(text); bad != std::string_view::npos)
+    throw InputError("sensor spec " + quoteBytes(text, 80) + ": expected UTF-8 text, got the byte " +
+                     quoteBytes(text.substr(bad, 1), 1) + " at byte " + std::to_string(bad + 1) +
+                     " (not valid UTF-8)");
   const std::string_view all(text);
   const auto colon1 = all.find(':');
   if (trim(all).empty()) malformed(text, "empty");

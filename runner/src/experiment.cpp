@@ -14,6 +14,7 @@
 #include "json_path.hpp"
 #include "mbobs/error.hpp"
 #include "mbobs/json_reader.hpp"
+#include "mbobs/json_text.hpp"
 
 namespace mbobs::runner {
 namespace {
@@ -570,70 +571,6 @@ json Experiment::toJson() const {
   out["truth_formulation"] = truthFormulation;
   out["output"] = {{"plots", output.plots}, {"history_csv", output.historyCsv}};
   return out;
-}
-
-json parseStrictJson(const std::string& text, const std::string& file) {
-  // Track the path while parsing, to reject a key given twice in one object (nlohmann would
-  // silently keep the last).
-  struct Frame {
-    bool array = false;
-    std::size_t index = 0;
-    std::set<std::string> keys;
-    std::string key;
-  };
-  std::vector<Frame> stack;
-  std::string duplicate;
-  const auto pathOf = [&](std::size_t frames) {
-    std::string path;
-    for (std::size_t i = 0; i < frames; ++i)
-      path += "/" + (stack[i].array ? std::to_string(stack[i].index) : escapePointer(stack[i].key));
-    return path;
-  };
-  const auto elementDone = [&] {
-    if (!stack.empty() && stack.back().array) ++stack.back().index;
-  };
-  const json::parser_callback_t callback = [&](int, json::parse_event_t event, json& parsed) {
-    if (!duplicate.empty()) return true;
-    switch (event) {
-      case json::parse_event_t::object_start: stack.push_back(Frame{}); break;
-      case json::parse_event_t::array_start: stack.push_back(Frame{true, 0, {}, {}}); break;
-      case json::parse_event_t::key: {
-        auto& top = stack.back();
-        top.key = parsed.get<std::string>();
-        if (!top.keys.insert(top.key).second) duplicate = pathOf(stack.size());
-        break;
-      }
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        stack.pop_back();
-        elementDone();
-        break;
-      case json::parse_event_t::value: elementDone(); break;
-    }
-    return true;
-  };
-  json document;
-  try {
-    document = json::parse(text, callback);
-  } catch (const json::parse_error& e) {
-    // "[json.exception.parse_error.101] parse error at line L, column C: ..."
-    std::string what = e.what();
-    const auto start = what.find("] ");
-    if (start != std::string::npos) what = what.substr(start + 2);
-    throw InputError(file + ": not valid JSON: " + what);
-  }
-  if (!duplicate.empty())
-    throw InputError(file + ": " + duplicate + ": key given twice in the same object (JSON keeps only one; remove the other)");
-  return document;
-}
-
-json readStrictJsonFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot read: " + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": cannot read: " + std::strerror(errno));
-  return parseStrictJson(text.str(), path);
 }
 
 Experiment readExperimentFile(const std::string& path) {

@@ -4,18 +4,11 @@
 
 #include "mbobs/error.hpp"
 #include "mbobs/json_reader.hpp"
+#include "mbobs/json_text.hpp"
 
 namespace mbobs::runner {
 
-std::string escapePointer(const std::string& key) {
-  std::string out;
-  for (const char c : key) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
-  }
-  return out;
-}
+std::string escapePointer(const std::string& key) { return jsonPointerToken(key); }
 
 std::string describe(const nlohmann::json& value) {
   if (value.is_object() && value.empty()) return "an empty object";

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "mbobs/error.hpp"
+#include "mbobs/json_text.hpp"
 #include "mbobs/runner/manifest.hpp"
 #include "mbobs/runner/results.hpp"
 

@@ -25,10 +25,14 @@ void writeStudyFiles(const OutputFolder& folder, const Experiment& e, const std:
   } else {
     context.plotNotes.push_back("Plots are off in the experiment (\"output\": {\"plots\": false}).");
   }
-  folder.write("results.json", resultsToJson(header, runs).dump(2) + "\n");
+  // Text from outside JSON (the command line in the manifest, file names and plugin messages in
+  // the runs) may hold bytes that are not UTF-8: written as U+FFFD rather than refused (the
+  // library would throw type_error 316 and lose the study).
+  const auto replace = nlohmann::json::error_handler_t::replace;
+  folder.write("results.json", resultsToJson(header, runs).dump(2, ' ', false, replace) + "\n");
   folder.write("results.csv", resultsCsv(runs));
   folder.write("report.md", reportMarkdown(e, runs, context));
-  folder.write("manifest.json", manifest.dump(2) + "\n");
+  folder.write("manifest.json", manifest.dump(2, ' ', false, replace) + "\n");
 }
 
 }  // namespace mbobs::runner

@@ -226,6 +226,40 @@ TEST_CASE("model parameters from --params reach the model and are checked", "[cl
   CHECK_FALSE(fs::exists(box.work / "x.csv"));
 }
 
+TEST_CASE("a parameter file nested too deep or with a number beyond a double is bad input", "[cli]") {
+  Sandbox box;
+  // Deep enough to overflow the stack in a recursive dump or copy of the document if accepted.
+  std::ofstream(box.work / "deep.json") << "{\"gravity_m_s2\": " << std::string(100000, '[')
+                                        << std::string(100000, ']') << "}";
+  std::ofstream(box.work / "huge.json") << "{\n  \"gravity_m_s2\": -1e999\n}";
+  for (const char* option : {"--params", "--model-params", "--filter-params"}) {
+    for (const char* file : {"deep.json", "huge.json"}) {
+      const std::string command = std::string(option) == "--params"
+                                      ? "simulate fourbar --duration 0.1 --out x.csv --params " + std::string(file)
+                                      : "estimate fourbar --filter errorEKF --sensors gyroscope:coupler --duration 0.1 " +
+                                            std::string(option) + " " + file;
+      INFO(command);
+      const auto r = box.run(command);
+      CHECK(r.exitCode == 2);
+      checkOneLineError(r, std::string(option) + ": " + file + ": not valid JSON: ");
+      CHECK(contains(r.err, std::string(file) == "deep.json"
+                                ? "at line 1, column 273: expected arrays and objects nested at most 256 deep"
+                                : "at line 2, column 19: expected a finite number, got -1e999 (a number beyond the "
+                                  "range of a double)"));
+    }
+  }
+  CHECK(box.files() == std::vector<std::string>{"deep.json", "huge.json"});
+}
+
+TEST_CASE("a sensor spec that is not UTF-8 is bad input", "[cli]") {
+  Sandbox box;
+  const auto r = box.run("estimate fourbar --filter errorEKF --duration 0.1 --sensors \"$(printf 'gyroscope:coupler:sigma=\\377')\"");
+  CHECK(r.exitCode == 2);
+  checkOneLineError(r, "sensor spec \"gyroscope:coupler:sigma=\\xff\": expected UTF-8 text, got the byte "
+                       "\"\\xff\" at byte 25 (not valid UTF-8)");
+  CHECK(box.files().empty());
+}
+
 TEST_CASE("an unwritable output path is bad input and leaves nothing", "[cli]") {
   Sandbox box;
   const auto r = box.run("simulate fourbar --out /nonexistent/x.csv");

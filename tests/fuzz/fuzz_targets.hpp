@@ -28,7 +28,7 @@ public:
 
 using Target = Outcome (*)(std::string_view input);
 
-/// The experiment reader: strict JSON (runner::parseStrictJson) then the experiment format
+/// The experiment reader: strict JSON (mbobs::parseStrictJson) then the experiment format
 /// (runner::parseExperiment) — the stage of `mbobs validate` before any plugin is loaded.
 /// For an accepted experiment: its resolved form (toJson) is itself a valid experiment that
 /// resolves to the same, also through its text.

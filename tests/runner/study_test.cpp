@@ -423,3 +423,21 @@ TEST_CASE("an experiment using every feature of docs/experiment-format.md valida
   const auto reference = readJson(box.work / "reference/results.json");  // kept: the loop reads into it
   for (const auto& run : reference["runs"]) CHECK(run["tuning"] == "base");
 }
+
+TEST_CASE("a command line that is not UTF-8 is written into the manifest, not refused", "[runner]") {
+  // JSON holds only UTF-8: the byte 0xFF of the folder name reaches manifest.json as U+FFFD
+  // instead of making the JSON library throw after the study ran (which lost it, exit 1).
+  Sandbox box;
+  json study = smallStudy();
+  study["repetitions"] = 1;
+  study["duration"] = 0.2;
+  box.write("s.json", study);
+  const auto r = box.run("run s.json --out \"$(printf 'out\\377')\"");
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  const fs::path folder = box.work / "out\xff";
+  REQUIRE(fs::is_directory(folder));
+  const json manifest = readJson(folder / "manifest.json");
+  CHECK(manifest["command"].back() == "out\xef\xbf\xbd");
+  CHECK(readJson(folder / "results.json")["runs"].size() == 4);  // 2 sensor sets x 2 filters
+}

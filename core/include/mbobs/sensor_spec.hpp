@@ -22,10 +22,12 @@ struct SensorSpec {
   nlohmann::json parameters;   ///< a JSON object, always with "attach"
 };
 
-/// Parses one sensor spec; throws InputError quoting `text` if it is malformed: an empty plugin
+/// Parses one sensor spec; throws InputError quoting `text` if it is malformed: text that is not
+/// UTF-8 (the parameters become JSON, which holds only UTF-8), an empty plugin
 /// or attachment, an empty item, an item without '=', a key that is empty or holds other
 /// characters than letters, digits and '_', a repeated key (or "attach" given again), an
-/// unbalanced '[' or invalid array, or a ':' inside the parameter list.
+/// unbalanced '[' or invalid array (or one nested deeper than kMaxJsonDepth), or a ':' inside the
+/// parameter list.
 MBOBS_VISIBLE SensorSpec parseSensorSpec(const std::string& text);
 
 }  // namespace mbobs

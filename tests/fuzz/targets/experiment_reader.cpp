@@ -8,6 +8,7 @@
 
 #include "fuzz_targets.hpp"
 #include "mbobs/error.hpp"
+#include "mbobs/json_text.hpp"
 #include "mbobs/runner/experiment.hpp"
 
 namespace mbobs_fuzz {
@@ -25,7 +26,7 @@ Outcome experimentReader(std::string_view input) {
   using mbobs::runner::Experiment;
   Experiment experiment;
   try {
-    const nlohmann::json document = mbobs::runner::parseStrictJson(std::string(input), kFile);
+    const nlohmann::json document = mbobs::parseStrictJson(std::string(input), kFile);
     experiment = mbobs::runner::parseExperiment(document, kFile);
   } catch (const mbobs::InputError& e) {
     const std::string message = e.what();
@@ -51,7 +52,7 @@ Outcome experimentReader(std::string_view input) {
   require(again == resolved, "the resolved experiment resolves to something else: " + resolved.dump() + " vs " +
                                  again.dump());
   const std::string text = resolved.dump(2);
-  require(mbobs::runner::parseStrictJson(text, "resolved.json") == resolved,
+  require(mbobs::parseStrictJson(text, "resolved.json") == resolved,
           "the resolved experiment does not read back from its text");
   return Outcome::accepted;
 }

@@ -22,7 +22,7 @@ Outcome sensorSpec(std::string_view input) {
     spec = mbobs::parseSensorSpec(std::string(input));
   } catch (const mbobs::InputError& e) {
     const std::string message = e.what();
-    require(message.rfind("sensor spec '", 0) == 0, "a refusal that does not quote the spec: " + message);
+    require(message.rfind("sensor spec ", 0) == 0, "a refusal that does not quote the spec: " + message);
     return Outcome::rejected;
   }
   require(!spec.plugin.empty(), "an empty plugin name was accepted");

@@ -130,14 +130,9 @@ struct Experiment {
 /// Parses and checks an experiment document; `file` prefixes the messages.
 Experiment parseExperiment(const nlohmann::json& document, const std::string& file);
 
-/// Reads a JSON file strictly (syntax errors with line and column, a key given twice in an
-/// object with its JSON path) and parses it as an experiment.
+/// Reads a JSON file strictly (mbobs/json_text.hpp: syntax errors with line and column, a key
+/// given twice in an object with its JSON path, nesting depth, numbers beyond a double) and
+/// parses it as an experiment.
 Experiment readExperimentFile(const std::string& path);
-
-/// Reads a JSON file with the same strictness (used for shard folders too).
-nlohmann::json readStrictJsonFile(const std::string& path);
-
-/// Parses JSON text with the same strictness; `file` prefixes the messages.
-nlohmann::json parseStrictJson(const std::string& text, const std::string& file);
 
 }  // namespace mbobs::runner

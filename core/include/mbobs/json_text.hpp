@@ -1,0 +1,32 @@
+#pragma once
+/// The one strict reader of JSON text in mbobs (experiment files, parameter files given on the
+/// command line, results folders, array values of sensor specs). Stricter than plain
+/// nlohmann::json::parse: a key given twice in one object is refused (JSON would keep only the
+/// last), so is nesting deeper than kMaxJsonDepth (the library's dump, copy and comparison
+/// recurse, so a deeper document could overflow the stack later), and a number beyond the range
+/// of a double is refused with its line and column. Every refusal is an InputError
+/// "FILE: ...": the message names the line and column, or the JSON path of a repeated key.
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+#include "mbobs/error.hpp"
+
+namespace mbobs {
+
+/// Arrays and objects nested deeper than this are refused.
+inline constexpr std::size_t kMaxJsonDepth = 256;
+
+/// Parses `text`; `file` starts every message ("FILE: not valid JSON: parse error at line 3,
+/// column 9: ...").
+MBOBS_VISIBLE nlohmann::json parseStrictJson(std::string_view text, const std::string& file);
+
+/// Reads and parses the file at `path` ("PATH: cannot read: No such file or directory").
+MBOBS_VISIBLE nlohmann::json readStrictJsonFile(const std::string& path);
+
+/// A key as one JSON Pointer component (RFC 6901): "~" -> "~0", "/" -> "~1".
+MBOBS_VISIBLE std::string jsonPointerToken(const std::string& key);
+
+}  // namespace mbobs
