@@ -3,10 +3,18 @@
 #include <algorithm>
 #include <chrono>
 
+#include <nlohmann/json.hpp>
+
 #include "mbobs/index_ops.hpp"
 #include "mbobs/json_reader.hpp"
 
 namespace mbobs::filters {
+namespace {
+
+/// What was found, as the other messages show it: "number 1", "string \"x\"".
+std::string describe(const nlohmann::json& value) { return std::string(value.type_name()) + " " + value.dump(); }
+
+}  // namespace
 
 void ErrorEkf::initialize(const FilterSetup& setup) {
   model_ = setup.model;
@@ -23,11 +31,12 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   if (reader.has("excluded_dofs")) {
     const auto& list = reader.value("excluded_dofs");
     if (!list.is_array())
-      throw InputError(reader.locationOf("excluded_dofs") + ": expected an array of coordinate names");
+      throw InputError(reader.locationOf("excluded_dofs") + ": expected an array of coordinate names, got " +
+                       describe(list));
     for (std::size_t i = 0; i < list.size(); ++i) {
       if (!list[i].is_string())
         throw InputError(reader.locationOf("excluded_dofs") + "/" + std::to_string(i) +
-                         ": expected a coordinate name (string)");
+                         ": expected a coordinate name (string), got " + describe(list[i]));
       excluded.push_back(list[i].get<std::string>());
     }
   }

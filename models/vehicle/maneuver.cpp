@@ -1,13 +1,14 @@
 #include "maneuver.hpp"
 
 #include <algorithm>
-#include <cerrno>
+#include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <system_error>
 
 #include "mbobs/error.hpp"
+#include "mbobs/text.hpp"
 
 namespace mbobs::vehicle {
 namespace {
@@ -21,14 +22,23 @@ std::string trimmed(std::string s) {
   return s.substr(start);
 }
 
-// A strictly parsed finite number (the whole cell, surrounding blanks allowed).
+// A strictly parsed finite number (the whole cell, surrounding blanks allowed; std::from_chars,
+// so the locale never changes what a cell means).
 bool parseNumber(const std::string& cell, double& out) {
   const std::string s = trimmed(cell);
-  if (s.empty()) return false;
-  errno = 0;
-  char* end = nullptr;
-  out = std::strtod(s.c_str(), &end);
-  return errno == 0 && end == s.c_str() + s.size() && std::isfinite(out);
+  const char* first = s.data();
+  const char* last = s.data() + s.size();
+  if (first != last && *first == '+') ++first;
+  if (first == last) return false;
+  const auto result = std::from_chars(first, last, out);
+  return result.ec == std::errc() && result.ptr == last && std::isfinite(out);
+}
+
+/// Shortest text that reads back as the same double.
+std::string shortest(double x) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
+  return std::string(buffer, result.ptr);
 }
 
 }  // namespace
@@ -49,6 +59,7 @@ Maneuver Maneuver::fromText(const std::string& text, const std::string& name) {
   int number = 0;
   bool header = false;
   int blankFrom = 0;  // first line of a run of blank lines (0: none pending)
+  int lastRowLine = 0;  // line of the last row read, for messages
   while (std::getline(in, line)) {
     ++number;
     const std::string content = trimmed(line);
@@ -61,7 +72,7 @@ Maneuver Maneuver::fromText(const std::string& text, const std::string& name) {
       throw InputError(name + ":" + std::to_string(blankFrom) + ": blank line inside the table");
     if (!header) {
       if (content != kHeader)
-        throw InputError(where + "expected the header '" + std::string(kHeader) + "', got '" + content + "'");
+        throw InputError(where + "expected the header '" + std::string(kHeader) + "', got " + quoteBytes(content, 80));
       header = true;
       continue;
     }
@@ -77,12 +88,15 @@ Maneuver Maneuver::fromText(const std::string& text, const std::string& name) {
     static const char* columns[4] = {"t_s", "steering_rad", "drive_torque_Nm", "brake_pressure_Pa"};
     for (int i = 0; i < 4; ++i)
       if (!parseNumber(cells[static_cast<std::size_t>(i)], v[i]))
-        throw InputError(where + "column " + columns[i] + ": expected a finite number, got '" +
-                         trimmed(cells[static_cast<std::size_t>(i)]) + "'");
+        throw InputError(where + "column " + columns[i] + ": expected a finite number, got " +
+                         quoteBytes(trimmed(cells[static_cast<std::size_t>(i)]), 40));
     if (!m.t_.empty() && !(v[0] > m.t_.back()))
-      throw InputError(where + "times must increase strictly (" + trimmed(cells[0]) + " after " +
-                       std::to_string(m.t_.back()) + ")");
-    if (v[3] < 0.0) throw InputError(where + "column brake_pressure_Pa: expected a pressure >= 0");
+      throw InputError(where + "column t_s: expected a time after t = " + shortest(m.t_.back()) + " s (line " +
+                       std::to_string(lastRowLine) + "), got " + shortest(v[0]) +
+                       (v[0] == m.t_.back() ? " again (a repeated instant)" : " (time goes backwards)"));
+    if (v[3] < 0.0)
+      throw InputError(where + "column brake_pressure_Pa: expected a pressure >= 0 Pa, got " + shortest(v[3]));
+    lastRowLine = number;
     m.t_.push_back(v[0]);
     m.steering_.push_back(v[1]);
     m.torque_.push_back(v[2]);

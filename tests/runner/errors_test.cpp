@@ -49,6 +49,20 @@ TEST_CASE("errors: malformed JSON, with line and column", "[runner][errors]") {
   refusedText("{\n  \"name\": \"x\",\n  \"dt\": ,\n}", {"bad.json: not valid JSON: ", "line 3, column 9"});
 }
 
+TEST_CASE("errors: a number beyond the range of a double", "[runner][errors]") {
+  refusedText("{\"name\": \"x\",\n \"dt\": 1e999}",
+              {"bad.json: not valid JSON: at line 2, column 8: expected a finite number, got 1e999 (a number "
+               "beyond the range of a double)"});
+}
+
+TEST_CASE("errors: nesting deeper than 256 arrays and objects", "[runner][errors]") {
+  // 100,000 levels: enough to overflow the stack of the JSON library's recursive dump, copy or
+  // comparison if it were accepted.
+  refusedText("{\"name\": " + std::string(100000, '[') + std::string(100000, ']') + "}",
+              {"bad.json: not valid JSON: at line 1, column 265: expected arrays and objects nested at most 256 "
+               "deep, got deeper nesting"});
+}
+
 TEST_CASE("errors: a key given twice in one object", "[runner][errors]") {
   refusedText(R"({"name": "a", "sensor_sets": [{"name": "s", "name": "t"}]})",
               {"bad.json: /sensor_sets/0/name: key given twice"});
@@ -215,10 +229,128 @@ TEST_CASE("errors: a filter parameter the filter refuses", "[runner][errors]") {
   refused(unknown, {"bad.json: /filters/1/parameters: filter 'DEKF'", "init_var_zz"});
 }
 
+TEST_CASE("errors: an errorEKF option out of its choices", "[runner][errors]") {
+  const auto withParameters = [](const json& parameters) {
+    json study = smallStudy();
+    study["filters"][0]["parameters"] = parameters;
+    return study;
+  };
+  const std::string at = "bad.json: /filters/0/parameters: filter 'errorEKF' on sensor set 'gyro coupler': ";
+  refused(withParameters({{"update", "sequentail"}}),
+          {at, "parameters/update: expected \"batch\" or \"sequential\", got \"sequentail\""});
+  refused(withParameters({{"start_acceleration", "measured"}}),
+          {at, "parameters/start_acceleration: expected \"zero\" or \"given\", got \"measured\""});
+  refused(withParameters({{"correction", "second_order"}}),
+          {at, "parameters/correction: expected \"first_order\" or \"position_problem\", got \"second_order\""});
+  refused(withParameters({{"update", 1}}), {at, "parameters/update: expected a string, got number 1"});
+}
+
+TEST_CASE("errors: excluded_dofs that are not DOFs of the model", "[runner][errors]") {
+  const auto excluded = [](const json& list) {
+    json study = smallStudy();
+    study["filters"][0]["parameters"] = {{"excluded_dofs", list}};
+    return study;
+  };
+  const std::string at = "bad.json: /filters/0/parameters: filter 'errorEKF' on sensor set 'gyro coupler': ";
+  refused(excluded("x1"), {at, "parameters/excluded_dofs: expected an array of coordinate names, got string \"x1\""});
+  refused(excluded({1}), {at, "parameters/excluded_dofs/0: expected a coordinate name (string), got number 1"});
+  refused(excluded({"no_such"}), {at, "parameters/excluded_dofs/0: ", "no_such"});
+  refused(excluded({"x1"}), {at, "parameters/excluded_dofs/0: 'x1' is not an independent coordinate (DOF) of model 'fourbar'"});
+  refused(excluded({"theta"}), {at, "parameters/excluded_dofs: every DOF is excluded"});
+}
+
+TEST_CASE("errors: a gate_chi2 that is not positive, or on a filter without gates", "[runner][errors]") {
+  refused(sensor(smallStudy(), "gate_chi2", -1),
+          {"bad.json: /sensor_sets/0/sensors/0/gate_chi2: expected a positive number (chi-square threshold per channel, "
+           "1 degree of freedom; leave it out for no gate), got number -1"});
+  refused(sensor(smallStudy(), "gate_chi2", "9"),
+          {"bad.json: /sensor_sets/0/sensors/0/gate_chi2: expected a positive number", "got string \"9\""});
+  json ukf = sensor(smallStudy(), "gate_chi2", 9);
+  ukf["filters"][1]["plugin"] = "UKF";
+  refused(ukf, {"bad.json: /filters/1/parameters: filter 'UKF' on sensor set 'gyro coupler': ",
+                "filter 'UKF': measurement gates (gate_chi2) are not supported by this filter"});
+}
+
+TEST_CASE("errors: an unknown truth_formulation", "[runner][errors]") {
+  json study = smallStudy();
+  study["truth_formulation"] = "rk4";
+  refused(study, {"bad.json: /truth_formulation: expected one of matrixr, matrixr-euler, lagrange-baumgarte, ali3p, "
+                  "ali3p-dense, ali3p-sparse, got \"rk4\""});
+  study["truth_formulation"] = 4;
+  refused(study, {"bad.json: /truth_formulation: expected a string, got number 4"});
+}
+
+TEST_CASE("errors: a sensor label or log column that cannot name a CSV column, or is used twice", "[runner][errors]") {
+  refused(sensor(smallStudy(), "label", "gyro, coupler"),
+          {"bad.json: /sensor_sets/0/sensors/0/label: expected a sensor label without ',', '\"' or line breaks (it "
+           "names CSV columns), got \"gyro, coupler\""});
+  refused(sensor(smallStudy(), "label", ""), {"bad.json: /sensor_sets/0/sensors/0/label: expected a non-empty string"});
+  refused(sensor(smallStudy(), "log_columns", json::array()),
+          {"bad.json: /sensor_sets/0/sensors/0/log_columns: expected an array of log column names, one per channel, got "
+           "an empty array"});
+  refused(sensor(smallStudy(), "log_columns", {"rate\n"}),
+          {"bad.json: /sensor_sets/0/sensors/0/log_columns/0: expected a log column name without"});
+  json twice = smallStudy();
+  twice["sensor_sets"][0]["sensors"].push_back({{"plugin", "gyroscope"}, {"attach", "rocker"}, {"label", "g"}});
+  twice["sensor_sets"][0]["sensors"][0]["label"] = "g";
+  refused(twice, {"bad.json: /sensor_sets/0/sensors/1/label: expected a label no other sensor of the set has, got \"g\""});
+  json columns = smallStudy();
+  columns["sensor_sets"][0]["sensors"].push_back({{"plugin", "gyroscope"}, {"attach", "rocker"}, {"log_columns", {"w"}}});
+  columns["sensor_sets"][0]["sensors"][0]["log_columns"] = {"w"};
+  refused(columns, {"bad.json: /sensor_sets/0/sensors/1/log_columns/0: expected a column name no other channel of the "
+                    "set has, got \"w\""});
+}
+
+TEST_CASE("errors: a log section that is not an object, has unknown keys or goes with repetitions", "[runner][errors]") {
+  json study = smallStudy();
+  study["log"] = "log.csv";
+  refused(study, {"bad.json: /log: expected an object {\"file\": ..., \"truth\": true|false}, got string \"log.csv\""});
+  study["log"] = {{"fille", "log.csv"}};
+  refused(study, {"bad.json: /log/fille: unknown key 'fille'; did you mean 'file'?"});
+  study["log"] = {{"truth", true}};
+  refused(study, {"bad.json: /log/file: missing required key (expected the recorded log's CSV file)"});
+  study["log"] = {{"file", "log.csv"}, {"truth", "yes"}};
+  refused(study, {"bad.json: /log/truth: expected true or false, got string \"yes\""});
+  study["log"] = {{"file", "log.csv"}};
+  refused(study, {"bad.json: /repetitions: expected 1 with a \"log\" (a log holds one realisation of the readings), got 2"});
+}
+
+TEST_CASE("errors: truth_parameters that are not an object or that the plugin refuses", "[runner][errors]") {
+  json model = smallStudy();
+  model["model"]["truth_parameters"] = 9.81;
+  refused(model, {"bad.json: /model/truth_parameters: expected an object of model parameters for the true model, got "
+                  "number 9.81"});
+  model["model"]["truth_parameters"] = {{"gravity", -9.81}};
+  refused(model, {"bad.json: /model", "unknown key 'gravity'"});
+  refused(sensor(smallStudy(), "truth_parameters", json::array()),
+          {"bad.json: /sensor_sets/0/sensors/0/truth_parameters: expected an object of sensor parameters for the "
+           "truth-side sensor, got an empty array"});
+  refused(sensor(smallStudy(), "truth_parameters", {{"sigm", 0.1}}),
+          {"bad.json: /sensor_sets/0/sensors/0", "unknown key 'sigm'; did you mean 'sigma'?"});
+}
+
 TEST_CASE("errors: a model parameter the model refuses", "[runner][errors]") {
   json study = smallStudy();
   study["model"]["parameters"] = {{"gravity", -9.81}};
   refused(study, {"bad.json: /model: ", "gravity"});
+}
+
+TEST_CASE("errors: vehicle parameters the vehicle model refuses", "[runner][errors]") {
+  // The vehicle's own checks are tested in tests/vehicle/inputs_test.cpp; here they reach the
+  // user through an experiment, with the file and the JSON path in front.
+  const auto vehicle = [](const json& parameters, const char* key = "parameters") {
+    json study = smallStudy();
+    study["model"] = {{"plugin", "vehicle"}, {key, parameters}};
+    return study;
+  };
+  refused(vehicle({{"chassis_mass", 400}}),
+          {"bad.json: /model: plugin 'vehicle': ", "unknown key 'chassis_mass'; did you mean 'chassis_mass_kg'?"});
+  refused(vehicle({{"chassis_mass_kg", -400}}),
+          {"bad.json: /model: plugin 'vehicle': vehicle parameters/chassis_mass_kg: expected a positive number, got -400"});
+  refused(vehicle({{"chassis_mass_kg", "heavy"}}, "truth_parameters"),
+          {"bad.json: /model", "chassis_mass_kg: expected a number, got string \"heavy\""});
+  refused(vehicle({{"maneuver", "/nonexistent/m.csv"}}),
+          {"bad.json: /model: plugin 'vehicle': ", "/nonexistent/m.csv: cannot open the maneuver file"});
 }
 
 TEST_CASE("errors: an unknown model error, with the nearest name", "[runner][errors]") {

@@ -77,10 +77,15 @@ TEST_CASE("maneuver: strict reading names the file and line", "[vehicle][maneuve
   CHECK(contains(error(kHeader), "m.csv: the maneuver has a header but no rows"));
   CHECK(contains(error(kHeader + "0,0,0,0\n1,0,0\n"), "m.csv:3: expected 4 numbers"));
   CHECK(contains(error(kHeader + "0,0,0,0\n1,0,0,0,\n"), "m.csv:3: expected 4 numbers"));
-  CHECK(contains(error(kHeader + "0,0,x,0\n"), "m.csv:2: column drive_torque_Nm: expected a finite number, got 'x'"));
+  CHECK(contains(error(kHeader + "0,0,x,0\n"), "m.csv:2: column drive_torque_Nm: expected a finite number, got \"x\""));
   CHECK(contains(error(kHeader + "0,nan,0,0\n"), "m.csv:2: column steering_rad"));
-  CHECK(contains(error(kHeader + "0,0,0,0\n0,0,0,0\n"), "m.csv:3: times must increase strictly"));
-  CHECK(contains(error(kHeader + "0,0,0,-1\n"), "m.csv:2: column brake_pressure_Pa: expected a pressure >= 0"));
+  CHECK(contains(error(kHeader + "0,0,0,0\n0,0,0,0\n"),
+                 "m.csv:3: column t_s: expected a time after t = 0 s (line 2), got 0 again (a repeated instant)"));
+  CHECK(contains(error(kHeader + "0,0,0,0\n1,0,0,0\n0.5,0,0,0\n"),
+                 "m.csv:4: column t_s: expected a time after t = 1 s (line 3), got 0.5 (time goes backwards)"));
+  CHECK(contains(error(kHeader + "0,0,0,0\n1,0,0,1e999\n"), "m.csv:3: column brake_pressure_Pa: expected a finite number, got \"1e999\""));
+  CHECK(contains(error("t_s,steering_rad\n"), "m.csv:1: expected the header 't_s,steering_rad,drive_torque_Nm,brake_pressure_Pa', got \"t_s,steering_rad\""));
+  CHECK(contains(error(kHeader + "0,0,0,-1\n"), "m.csv:2: column brake_pressure_Pa: expected a pressure >= 0 Pa, got -1"));
   CHECK(contains(error(kHeader + "0,0,0,0\n\n1,0,0,0\n"), "m.csv:3: blank line inside the table"));
   CHECK(contains(errorOf([] { Maneuver::fromFile("/nonexistent/m.csv"); }), "/nonexistent/m.csv: cannot open"));
 }

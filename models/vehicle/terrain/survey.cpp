@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "mbobs/error.hpp"
+#include "mbobs/text.hpp"
 
 namespace mbobs::vehicle {
 
@@ -34,16 +35,18 @@ std::vector<std::string> splitCells(const std::string& line) {
 }
 
 // The whole cell must be a number (std::from_chars: locale-independent, no partial reads).
-// Returns "" or why the cell is refused.
+// Returns "" or what was expected and found ("expected a number, got \"zero\"").
 std::string parseNumber(const std::string& cell, double& value) {
   const char* first = cell.data();
   const char* last = cell.data() + cell.size();
   if (first != last && *first == '+') ++first;  // from_chars refuses a leading '+'
-  if (first == last) return "is empty";
+  if (first == last) return "expected a number (a coordinate in m), got an empty cell";
   const auto result = std::from_chars(first, last, value);
-  if (result.ec == std::errc::result_out_of_range) return "is out of the range of a double";
-  if (result.ec != std::errc() || result.ptr != last) return "is not a number";
-  if (!std::isfinite(value)) return "is not finite";
+  const std::string shown = quoteBytes(cell, 40);
+  if (result.ec == std::errc::result_out_of_range)
+    return "expected a finite number, got " + shown + " (out of the range of a double)";
+  if (result.ec != std::errc() || result.ptr != last) return "expected a number (a coordinate in m), got " + shown;
+  if (!std::isfinite(value)) return "expected a finite number, got " + shown + " (NaN and Inf are not coordinates)";
   return "";
 }
 
@@ -83,8 +86,8 @@ Survey readSurvey(const std::filesystem::path& file) {
         for (std::size_t k = 0; k < kColumns.size(); ++k)
           if (cells[c] == kColumns[k]) known = static_cast<int>(k);
         if (known < 0)
-          throw InputError(at(lineNumber) + "unknown column '" + cells[c] +
-                           "' in the header; expected the columns x_m,y_m,z_m");
+          throw InputError(at(lineNumber) + "unknown column " + quoteBytes(cells[c], 40) +
+                           " in the header; expected the columns x_m,y_m,z_m");
         if (columnOf[static_cast<std::size_t>(known)] >= 0)
           throw InputError(at(lineNumber) + "column '" + cells[c] + "' appears twice in the header");
         columnOf[static_cast<std::size_t>(known)] = static_cast<int>(c);
@@ -103,7 +106,7 @@ Survey readSurvey(const std::filesystem::path& file) {
       const std::string& cell = cells[static_cast<std::size_t>(columnOf[k])];
       const std::string refused = parseNumber(cell, xyz[k]);
       if (!refused.empty())
-        throw InputError(at(lineNumber) + "column " + kColumns[k] + ": '" + cell + "' " + refused);
+        throw InputError(at(lineNumber) + "column " + kColumns[k] + ": " + refused);
     }
     survey.points.push_back({xyz[0], xyz[1], xyz[2], lineNumber});
   }
