@@ -75,8 +75,8 @@ mbobs_sanitizer_environment() {
 }
 
 # Configures and builds the libFuzzer programs fuzz_<target> (tests/fuzz) with clang into
-# $MBOBS_FUZZ_BUILD: everything instrumented for coverage, ASan and UBSan, -O1; only the
-# fuzz targets and what they link (core, runner) are built.
+# $MBOBS_FUZZ_BUILD: instrumented for coverage, ASan and UBSan, -O1; only the fuzz targets and
+# the reader sources they exercise (tests/fuzz/link.cmake) are built, not all of core and runner.
 mbobs_build_fuzzers() {
   local compiler
   compiler=$(command -v clang++-14 || command -v clang++ || true)

@@ -4,6 +4,11 @@ include(Catch)
 # One Catch2 main compiled once and shared by every test binary.
 add_library(mbobs_test_main STATIC test_main.cpp)
 target_link_libraries(mbobs_test_main PUBLIC Catch2::Catch2)
+if(MBOBS_SANITIZE OR MBOBS_FUZZ)
+  # Catch2's own session code, still instrumented, but not optimized: at -O1 with the sanitizers
+  # it was the costliest file of the sanitizer build (81 s of CPU, 50 s at -O0, gcc 12).
+  target_compile_options(mbobs_test_main PRIVATE -O0)
+endif()
 
 # tests/<area>/*.cpp form one test binary per area: test_core, test_models, ...
 # An area's binary links what its CMakeLists.txt fragment says (tests/<area>/link.cmake).

@@ -9,7 +9,25 @@
 file(GLOB mbobs_fuzz_target_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/targets/*.cpp)
 add_library(mbobs_fuzz_targets STATIC ${mbobs_fuzz_target_sources})
 target_include_directories(mbobs_fuzz_targets PUBLIC ${CMAKE_CURRENT_LIST_DIR})
-target_link_libraries(mbobs_fuzz_targets PUBLIC mbobs_core mbobs_runner PRIVATE mbobs_warnings)
+if(MBOBS_FUZZ)
+  # The libFuzzer programs link only the readers they fuzz, compiled here with the fuzzing
+  # instrumentation, instead of the whole of mbobs_core and mbobs_runner: the engine, the
+  # solvers and the study runner are never reached from a target, and compiling them cost most
+  # of the fuzz build (scripts/test --fuzz).
+  add_library(mbobs_fuzz_readers STATIC
+    ${PROJECT_SOURCE_DIR}/core/src/csv_table.cpp ${PROJECT_SOURCE_DIR}/core/src/error.cpp
+    ${PROJECT_SOURCE_DIR}/core/src/json_reader.cpp ${PROJECT_SOURCE_DIR}/core/src/json_text.cpp
+    ${PROJECT_SOURCE_DIR}/core/src/model_errors.cpp ${PROJECT_SOURCE_DIR}/core/src/sensor_spec.cpp
+    ${PROJECT_SOURCE_DIR}/core/src/text.cpp
+    ${PROJECT_SOURCE_DIR}/runner/src/experiment.cpp ${PROJECT_SOURCE_DIR}/runner/src/json_path.cpp)
+  target_include_directories(mbobs_fuzz_readers
+    PUBLIC ${PROJECT_SOURCE_DIR}/core/include ${PROJECT_SOURCE_DIR}/runner/include
+    PRIVATE ${PROJECT_SOURCE_DIR}/runner/src)
+  target_link_libraries(mbobs_fuzz_readers PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE mbobs_warnings)
+  target_link_libraries(mbobs_fuzz_targets PUBLIC mbobs_fuzz_readers PRIVATE mbobs_warnings)
+else()
+  target_link_libraries(mbobs_fuzz_targets PUBLIC mbobs_core mbobs_runner PRIVATE mbobs_warnings)
+endif()
 target_link_libraries(${MBOBS_TEST_TARGET} PRIVATE mbobs_fuzz_targets)
 target_compile_definitions(${MBOBS_TEST_TARGET} PRIVATE MBOBS_FUZZ_DIR="${CMAKE_CURRENT_LIST_DIR}")
 
