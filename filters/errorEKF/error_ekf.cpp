@@ -4,20 +4,28 @@
 #include <chrono>
 #include <utility>
 
+#include <nlohmann/json.hpp>
+
 #include "mbobs/index_ops.hpp"
 #include "mbobs/json_reader.hpp"
 
 namespace mbobs::filters {
 namespace {
+
+/// What was found, as the other messages show it: "number 1", "string \"x\"".
+std::string describe(const nlohmann::json& value) { return std::string(value.type_name()) + " " + value.dump(); }
+
 // An optional array of coordinate names at `key`.
 std::vector<std::string> dofNameList(JsonReader& reader, const std::string& key) {
   std::vector<std::string> names;
   if (!reader.has(key)) return names;
   const auto& list = reader.value(key);
-  if (!list.is_array()) throw InputError(reader.locationOf(key) + ": expected an array of coordinate names");
+  if (!list.is_array())
+    throw InputError(reader.locationOf(key) + ": expected an array of coordinate names, got " + describe(list));
   for (std::size_t i = 0; i < list.size(); ++i) {
     if (!list[i].is_string())
-      throw InputError(reader.locationOf(key) + "/" + std::to_string(i) + ": expected a coordinate name (string)");
+      throw InputError(reader.locationOf(key) + "/" + std::to_string(i) +
+                       ": expected a coordinate name (string), got " + describe(list[i]));
     names.push_back(list[i].get<std::string>());
   }
   return names;

@@ -1,13 +1,14 @@
 #include "maneuver.hpp"
 
 #include <algorithm>
-#include <cerrno>
+#include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <system_error>
 
 #include "mbobs/error.hpp"
+#include "mbobs/text.hpp"
 
 namespace mbobs::vehicle {
 namespace {
@@ -34,14 +35,23 @@ std::string trimmed(std::string s) {
   return s.substr(start);
 }
 
-// A strictly parsed finite number (the whole cell, surrounding blanks allowed).
+// A strictly parsed finite number (the whole cell, surrounding blanks allowed; std::from_chars,
+// so the locale never changes what a cell means).
 bool parseNumber(const std::string& cell, double& out) {
   const std::string s = trimmed(cell);
-  if (s.empty()) return false;
-  errno = 0;
-  char* end = nullptr;
-  out = std::strtod(s.c_str(), &end);
-  return errno == 0 && end == s.c_str() + s.size() && std::isfinite(out);
+  const char* first = s.data();
+  const char* last = s.data() + s.size();
+  if (first != last && *first == '+') ++first;
+  if (first == last) return false;
+  const auto result = std::from_chars(first, last, out);
+  return result.ec == std::errc() && result.ptr == last && std::isfinite(out);
+}
+
+/// Shortest text that reads back as the same double.
+std::string shortest(double x) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
+  return std::string(buffer, result.ptr);
 }
 
 }  // namespace
@@ -64,6 +74,7 @@ Maneuver Maneuver::fromText(const std::string& text, const std::string& name) {
   std::size_t width = 0;   // cells per row: the header's
   std::size_t column[4];   // the cell index of each of kColumns
   int blankFrom = 0;  // first line of a run of blank lines (0: none pending)
+  int lastRowLine = 0;  // line of the last row read, for messages
   while (std::getline(in, line)) {
     ++number;
     const std::string content = trimmed(line);
@@ -90,7 +101,7 @@ Maneuver Maneuver::fromText(const std::string& text, const std::string& name) {
       }
       if (!missing.empty())
         throw InputError(where + "expected a header with the columns " + std::string(kHeader) +
-                         " (any order, other columns allowed); missing " + missing + " in '" + content + "'");
+                         " (any order, other columns allowed); missing " + missing + " in " + quoteBytes(content, 80));
       width = names.size();
       header = true;
       continue;
@@ -102,12 +113,15 @@ Maneuver Maneuver::fromText(const std::string& text, const std::string& name) {
     double v[4];
     for (int i = 0; i < 4; ++i)
       if (!parseNumber(cells[column[i]], v[i]))
-        throw InputError(where + "column " + kColumns[i] + ": expected a finite number, got '" +
-                         trimmed(cells[column[i]]) + "'");
+        throw InputError(where + "column " + kColumns[i] + ": expected a finite number, got " +
+                         quoteBytes(trimmed(cells[column[i]]), 40));
     if (!m.t_.empty() && !(v[0] > m.t_.back()))
-      throw InputError(where + "times must increase strictly (" + trimmed(cells[column[0]]) + " after " +
-                       std::to_string(m.t_.back()) + ")");
-    if (v[3] < 0.0) throw InputError(where + "column brake_pressure_Pa: expected a pressure >= 0");
+      throw InputError(where + "column t_s: expected a time after t = " + shortest(m.t_.back()) + " s (line " +
+                       std::to_string(lastRowLine) + "), got " + shortest(v[0]) +
+                       (v[0] == m.t_.back() ? " again (a repeated instant)" : " (time goes backwards)"));
+    if (v[3] < 0.0)
+      throw InputError(where + "column brake_pressure_Pa: expected a pressure >= 0 Pa, got " + shortest(v[3]));
+    lastRowLine = number;
     m.t_.push_back(v[0]);
     m.steering_.push_back(v[1]);
     m.torque_.push_back(v[2]);

@@ -89,7 +89,7 @@ TEST_CASE("maneuver: the columns may come in any order, with others beside them"
   auto error = [](const std::string& text) { return errorOf([&] { Maneuver::fromText(text, "m.csv"); }); };
   // Only the four columns are read: a bad cell elsewhere is not an error, one of them is.
   CHECK(contains(error("t_s,x,steering_rad,drive_torque_Nm,brake_pressure_Pa\n0,?,0,zero,0\n"),
-                 "m.csv:2: column drive_torque_Nm: expected a finite number, got 'zero'"));
+                 "m.csv:2: column drive_torque_Nm: expected a finite number, got \"zero\""));
 }
 
 TEST_CASE("maneuver: strict reading names the file and line", "[vehicle][maneuver]") {
@@ -103,10 +103,15 @@ TEST_CASE("maneuver: strict reading names the file and line", "[vehicle][maneuve
   CHECK(contains(error(kHeader), "m.csv: the maneuver has a header but no rows"));
   CHECK(contains(error(kHeader + "0,0,0,0\n1,0,0\n"), "m.csv:3: expected 4 cells as in the header, got 3"));
   CHECK(contains(error(kHeader + "0,0,0,0\n1,0,0,0,\n"), "m.csv:3: expected 4 cells as in the header, got 5"));
-  CHECK(contains(error(kHeader + "0,0,x,0\n"), "m.csv:2: column drive_torque_Nm: expected a finite number, got 'x'"));
+  CHECK(contains(error(kHeader + "0,0,x,0\n"), "m.csv:2: column drive_torque_Nm: expected a finite number, got \"x\""));
   CHECK(contains(error(kHeader + "0,nan,0,0\n"), "m.csv:2: column steering_rad"));
-  CHECK(contains(error(kHeader + "0,0,0,0\n0,0,0,0\n"), "m.csv:3: times must increase strictly"));
-  CHECK(contains(error(kHeader + "0,0,0,-1\n"), "m.csv:2: column brake_pressure_Pa: expected a pressure >= 0"));
+  CHECK(contains(error(kHeader + "0,0,0,0\n0,0,0,0\n"),
+                 "m.csv:3: column t_s: expected a time after t = 0 s (line 2), got 0 again (a repeated instant)"));
+  CHECK(contains(error(kHeader + "0,0,0,0\n1,0,0,0\n0.5,0,0,0\n"),
+                 "m.csv:4: column t_s: expected a time after t = 1 s (line 3), got 0.5 (time goes backwards)"));
+  CHECK(contains(error(kHeader + "0,0,0,0\n1,0,0,1e999\n"), "m.csv:3: column brake_pressure_Pa: expected a finite number, got \"1e999\""));
+  CHECK(contains(error("t_s,steering_rad\n"), "m.csv:1: expected a header with the columns t_s,steering_rad,drive_torque_Nm,brake_pressure_Pa (any order, other columns allowed); missing 'drive_torque_Nm', 'brake_pressure_Pa' in \"t_s,steering_rad\""));
+  CHECK(contains(error(kHeader + "0,0,0,-1\n"), "m.csv:2: column brake_pressure_Pa: expected a pressure >= 0 Pa, got -1"));
   CHECK(contains(error(kHeader + "0,0,0,0\n\n1,0,0,0\n"), "m.csv:3: blank line inside the table"));
   CHECK(contains(errorOf([] { Maneuver::fromFile("/nonexistent/m.csv"); }), "/nonexistent/m.csv: cannot open"));
 }
