@@ -181,8 +181,13 @@ SensorEntry readSensor(const json& value, const Where& where, double dt) {
   entry.path = where.path;
   entry.plugin = readString(require(value, where, "plugin", "the sensor plugin's name, e.g. \"gyroscope\""),
                             where.child("plugin"));
-  readString(require(value, where, "attach", "the name of a body or coordinate of the model"),
-             where.child("attach"));
+  // The default label "<plugin>:<attach>" names CSV columns: a name that cannot be one is refused
+  // here, where the user wrote it (not later, in the resolved experiment).
+  checkColumnName(entry.plugin, where.child("plugin"), "a plugin name");
+  const std::string attach =
+      readString(require(value, where, "attach", "the name of a body or coordinate of the model"), where.child("attach"));
+  if (!find(value, "label"))
+    checkColumnName(attach, where.child("attach"), "an attachment name (or give the sensor a \"label\")");
   if (const json* sigma = find(value, "sigma")) {
     const double s = readNumber(*sigma, where.child("sigma"), "a non-negative number");
     if (!(s >= 0.0)) where.child("sigma").fail("expected a non-negative number, got " + describe(*sigma));

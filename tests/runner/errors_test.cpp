@@ -285,6 +285,13 @@ TEST_CASE("errors: a sensor label or log column that cannot name a CSV column, o
           {"bad.json: /sensor_sets/0/sensors/0/label: expected a sensor label without ',', '\"' or line breaks (it "
            "names CSV columns), got \"gyro, coupler\""});
   refused(sensor(smallStudy(), "label", ""), {"bad.json: /sensor_sets/0/sensors/0/label: expected a non-empty string"});
+  // The default label "<plugin>:<attach>" names CSV columns too (a fuzz finding: it was refused only
+  // when the resolved experiment was read back).
+  refused(sensor(smallStudy(), "plugin", "g,roscope"),
+          {"bad.json: /sensor_sets/0/sensors/0/plugin: expected a plugin name without ',', '\"' or line breaks"});
+  refused(sensor(smallStudy(), "attach", "coupler\n"),
+          {"bad.json: /sensor_sets/0/sensors/0/attach: expected an attachment name (or give the sensor a \"label\") "
+           "without ','"});
   refused(sensor(smallStudy(), "log_columns", json::array()),
           {"bad.json: /sensor_sets/0/sensors/0/log_columns: expected an array of log column names, one per channel, got "
            "an empty array"});
