@@ -99,6 +99,9 @@ TEST_CASE("errorEKF: excluded DOFs leave the error state and follow the dynamics
     CHECK_THROWS_WITH(bad.initialize(setup), Catch::Contains("expected an array"));
     setup.parameters = {{"update", "scalar"}};
     CHECK_THROWS_WITH(bad.initialize(setup), Catch::Contains("\"batch\" or \"sequential\""));
+    // The projected correction bypasses the independent velocities heading_velocity turns.
+    setup.parameters = {{"correction", "projected"}, {"heading_velocity", {{"angle", "yaw"}}}};
+    CHECK_THROWS_WITH(bad.initialize(setup), Catch::Contains("heading_velocity") && Catch::Contains("not supported together"));
   }
 }
 
