@@ -57,36 +57,13 @@
 #include "diekf_pm.hpp"
 #endif
 
-// ---- heap allocation counter ----------------------------------------------------------------
-namespace bench {
-inline std::atomic<bool> counting{false};
-inline std::atomic<long> allocations{0};
-}  // namespace bench
+// ---- heap allocation counter: the one the allocation tests use --------------------------------
+#include "../tests/support/malloc_counter.hpp"
 
-#if !defined(__SANITIZE_ADDRESS__)
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void* malloc(std::size_t size) {
-  if (bench::counting.load(std::memory_order_relaxed)) bench::allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  if (bench::counting.load(std::memory_order_relaxed)) bench::allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) {
-  if (bench::counting.load(std::memory_order_relaxed)) bench::allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(pointer, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  if (bench::counting.load(std::memory_order_relaxed)) bench::allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(alignment, size);
-}
-}
-#endif
+namespace bench {
+using mbobs_test::allocations;
+using mbobs_test::counting;
+}  // namespace bench
 
 namespace bench {
 

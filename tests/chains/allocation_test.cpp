@@ -45,41 +45,10 @@
 #include "diekf_pm.hpp"
 #endif
 
-#if defined(__SANITIZE_ADDRESS__)
-#define CHAINS_COUNT_ALLOCATIONS 0
-#else
-#define CHAINS_COUNT_ALLOCATIONS 1
-#endif
+#include "support/malloc_counter.hpp"
 
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocationCount{0};
-}  // namespace
-
-#if CHAINS_COUNT_ALLOCATIONS
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void* malloc(std::size_t size) {
-  if (counting.load(std::memory_order_relaxed)) allocationCount.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  if (counting.load(std::memory_order_relaxed)) allocationCount.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) {
-  if (counting.load(std::memory_order_relaxed)) allocationCount.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(pointer, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  if (counting.load(std::memory_order_relaxed)) allocationCount.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(alignment, size);
-}
-}
-#endif
+using mbobs_test::allocations;
+using mbobs_test::counting;
 
 namespace {
 
@@ -155,11 +124,11 @@ long allocationsInSteps(const Candidate& candidate, const ChainScenario& scenari
     if (candidate.name.rfind("errorEKF", 0) == 0) setup.parameters = scenario.errorEkf;
     filter->initialize(setup);
     for (std::size_t i = 0; i < 10; ++i) filter->step(scenario.readings[i]);
-    allocationCount = 0;
+    allocations = 0;
     counting = true;
     for (std::size_t i = 10; i < 70; ++i) filter->step(scenario.readings[i]);
     counting = false;
-    return allocationCount.load();
+    return allocations.load();
   } catch (const std::exception& e) {
     counting = false;
     failure = e.what();
@@ -193,7 +162,7 @@ void checkChain(const ChainScenario& scenario, bool large) {
 
 #ifdef HAVE_MBOBS_MODEL_NBAR_CHAIN
 TEST_CASE("no filter step allocates on the closed chain", "[chains][allocation]") {
-  if (!CHAINS_COUNT_ALLOCATIONS) {
+  if (!MBOBS_COUNT_ALLOCATIONS) {
     WARN("allocation counting is disabled under AddressSanitizer");
     return;
   }
@@ -208,7 +177,7 @@ TEST_CASE("no filter step allocates on the closed chain", "[chains][allocation]"
 
 #ifdef HAVE_MBOBS_MODEL_PENDULUM_CHAIN
 TEST_CASE("no filter step allocates on the pendulum chain", "[chains][allocation]") {
-  if (!CHAINS_COUNT_ALLOCATIONS) {
+  if (!MBOBS_COUNT_ALLOCATIONS) {
     WARN("allocation counting is disabled under AddressSanitizer");
     return;
   }

@@ -13,42 +13,14 @@
 #include "support.hpp"
 #include "wheel_encoder.hpp"
 
-#if defined(__SANITIZE_ADDRESS__)
-#define MBOBS_COUNT_ALLOCATIONS 0
-#else
-#define MBOBS_COUNT_ALLOCATIONS 1
-#endif
+#include "support/malloc_counter.hpp"
+
+using mbobs_test::allocations;
+using mbobs_test::counting;
 
 namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
 void* volatile sink = nullptr;  // keeps the control allocation from being optimised out
 }  // namespace
-
-#if MBOBS_COUNT_ALLOCATIONS
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void* malloc(std::size_t size) {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(pointer, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(alignment, size);
-}
-}
-#endif
 
 using namespace vehicle_sensor_test;
 using nlohmann::json;

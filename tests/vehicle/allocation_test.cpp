@@ -13,41 +13,10 @@
 #include "mbobs/simulation.hpp"
 #include "support.hpp"
 
-#if defined(__SANITIZE_ADDRESS__)
-#define VEHICLE_COUNT_ALLOCATIONS 0
-#else
-#define VEHICLE_COUNT_ALLOCATIONS 1
-#endif
+#include "support/malloc_counter.hpp"
 
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
-}  // namespace
-
-#if VEHICLE_COUNT_ALLOCATIONS
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void* malloc(std::size_t size) {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(pointer, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(alignment, size);
-}
-}
-#endif
+using mbobs_test::allocations;
+using mbobs_test::counting;
 
 namespace {
 
@@ -106,7 +75,7 @@ void check(const mbobs::vehicle::VehicleModel& model) {
 }  // namespace
 
 TEST_CASE("vehicle: no evaluation and no sparse ALI3-P step allocates", "[vehicle][allocation]") {
-  if (!VEHICLE_COUNT_ALLOCATIONS) return;
+  if (!MBOBS_COUNT_ALLOCATIONS) return;
   check(vt::makeModel({{"maneuver", vt::testManeuver()}}));
   check(vt::makeModel({{"maneuver", vt::testManeuver()},
                        {"terrain", {{"type", "mesh"}, {"survey", "carpark-survey.csv"}}},
