@@ -1,5 +1,7 @@
 #include "noise_parameters.hpp"
 
+#include "dof_names.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -113,19 +115,8 @@ Eigen::VectorXd NoiseParameters::forDofs(const std::string& key, const Model& mo
   Eigen::VectorXd out = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(independent.size()), this->*kf->field);
   for (const auto& entry : perDof) {
     if (entry.key != key) continue;
-    const auto names = model.coordinateNames();
-    std::vector<std::string> dofs;
-    for (const int c : independent) dofs.push_back(names[static_cast<std::size_t>(c)]);
-    for (const auto& [name, value] : entry.values) {
-      const auto it = std::find(dofs.begin(), dofs.end(), name);
-      if (it == dofs.end()) {
-        const std::string nearest = JsonReader::nearest(name, dofs);
-        throw InputError(entry.location + "/" + name + ": '" + name + "' is not a DOF of model '" + model.name() +
-                         "'" + (nearest.empty() ? "" : " (did you mean '" + nearest + "'?)") +
-                         "; its DOFs: " + joined(dofs) + " (or \"default\" for the DOFs not named)");
-      }
-      out[it - dofs.begin()] = value;
-    }
+    for (const auto& [name, value] : entry.values)
+      out[dofPosition(model, name, entry.location + "/" + name, "\"default\" for the DOFs not named")] = value;
   }
   return out;
 }

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dof_names.hpp"
 #include "mbobs/index_ops.hpp"
 #include "mbobs/json_reader.hpp"
 
@@ -32,20 +33,9 @@ std::vector<std::string> dofNameList(JsonReader& reader, const std::string& key)
 }
 
 // The position in model.independentIndices() of the DOF `name`, entry i of `key`.
-int dofPosition(const JsonReader& reader, const Model& model, const std::string& key, std::size_t i,
-                const std::string& name) {
-  int coordinate = -1;
-  try {
-    coordinate = model.coordinateIndex(name);
-  } catch (const InputError& e) {
-    throw InputError(reader.locationOf(key) + "/" + std::to_string(i) + ": " + e.what());
-  }
-  const auto& independent = model.independentIndices();
-  const auto it = std::find(independent.begin(), independent.end(), coordinate);
-  if (it == independent.end())
-    throw InputError(reader.locationOf(key) + "/" + std::to_string(i) + ": '" + name +
-                     "' is not an independent coordinate (DOF) of model '" + model.name() + "'");
-  return static_cast<int>(it - independent.begin());
+int dofAt(const JsonReader& reader, const Model& model, const std::string& key, std::size_t i,
+          const std::string& name) {
+  return dofPosition(model, name, reader.locationOf(key) + "/" + std::to_string(i));
 }
 }  // namespace
 
@@ -107,7 +97,7 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   // makes its error variance grow without bound; it then just follows the dynamics).
   std::vector<bool> keep(static_cast<std::size_t>(f), true);
   for (std::size_t i = 0; i < excluded.size(); ++i)
-    keep[static_cast<std::size_t>(dofPosition(reader, *model_, "excluded_dofs", i, excluded[i]))] = false;
+    keep[static_cast<std::size_t>(dofAt(reader, *model_, "excluded_dofs", i, excluded[i]))] = false;
   estimated_.clear();
   for (int j = 0; j < f; ++j)
     if (keep[static_cast<std::size_t>(j)]) estimated_.push_back(j);
@@ -142,7 +132,7 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   accelerationSensors_ = sensors_->dependsOnAcceleration();
   std::vector<int> kinematicOnly;  // checked whether or not a sensor reads accelerations
   for (std::size_t i = 0; i < kinematicDofs.size(); ++i)
-    kinematicOnly.push_back(dofPosition(reader, *model_, "acceleration_kinematic_dofs", i, kinematicDofs[i]));
+    kinematicOnly.push_back(dofAt(reader, *model_, "acceleration_kinematic_dofs", i, kinematicDofs[i]));
   dynamicAcceleration_ = accelerationSensors_ && accelerationJacobian == "dynamic";
   if (dynamicAcceleration_) sensitivity_ = AccelerationSensitivity(*model_, std::move(kinematicOnly));
   resolved_["acceleration_kinematic_dofs"] = kinematicDofs;

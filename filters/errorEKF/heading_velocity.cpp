@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dof_names.hpp"
 #include "mbobs/error.hpp"
 
 namespace mbobs::filters {
@@ -20,19 +21,11 @@ void HeadingVelocity::read(const nlohmann::json& value, const std::string& locat
   if (!value.contains("velocity") || !value["velocity"].is_array() || value["velocity"].size() != 2 ||
       !value["velocity"][0].is_string() || !value["velocity"][1].is_string())
     throw InputError(location + "/velocity: expected two DOF names, e.g. [\"x\", \"y\"]");
-  const auto& independent = model.independentIndices();
   const auto dofOf = [&](const nlohmann::json& name, const std::string& path, int& state) {
     const std::string text = name.get<std::string>();
-    int coordinate = -1;
-    try {
-      coordinate = model.coordinateIndex(text);
-    } catch (const InputError& err) {
-      throw InputError(location + path + ": " + err.what());
-    }
-    const auto it = std::find(independent.begin(), independent.end(), coordinate);
-    const int j = static_cast<int>(it - independent.begin());
+    const int j = dofPosition(model, text, location + path);
     const auto s = std::find(estimated.begin(), estimated.end(), j);
-    if (it == independent.end() || s == estimated.end())
+    if (s == estimated.end())
       throw InputError(location + path + ": '" + text + "' is not an estimated DOF of model '" + model.name() +
                        "' (a DOF not in excluded_dofs)");
     state = static_cast<int>(s - estimated.begin());
