@@ -214,9 +214,12 @@ PositionSolveReport Kinematics::newtonPosition(VectorRef q, double tolerance, in
   return report;
 }
 
-PositionSolveReport Kinematics::solvePosition(VectorRef q) {
+PositionSolveReport Kinematics::solvePosition(VectorRef q, bool computeNullSpace) {
   const auto report = newtonPosition(q, options_.tolerance, options_.maxIterations, true);
-  setConfiguration(q);
+  if (computeNullSpace)
+    setConfiguration(q);
+  else
+    factorizeAt(q);
   return report;
 }
 

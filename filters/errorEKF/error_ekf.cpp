@@ -47,6 +47,8 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   const auto noise = NoiseParameters::read(reader, NoiseParameters::defaultsFor("errorEKF", model_->name()),
                                            NoiseParameters::dofStateKeys());
   const std::string formulation = reader.string("formulation", "ali3p");
+  const bool penaltyGiven = reader.has("penalty");
+  const double penalty = reader.positiveNumber("penalty", Ali3pOptions{}.penalty);
   const std::string correction = reader.string("correction", "first_order");
   const std::string linearSolverName = reader.string("linear_solver", "auto");
   const std::string updateMode = reader.string("update", "batch");
@@ -74,6 +76,9 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   if (formulation != "ali3p" && formulation != "matrixr")
     throw InputError(reader.locationOf("formulation") + ": expected \"ali3p\" or \"matrixr\", got \"" +
                      formulation + "\"");
+  if (penaltyGiven && formulation != "ali3p")
+    throw InputError(reader.locationOf("penalty") + ": expected no penalty with \"formulation\": \"" + formulation +
+                     "\" (the penalty α is ALI3-P's), got one");
   if (correction != "first_order" && correction != "projected" && correction != "position_problem")
     throw InputError(reader.locationOf("correction") +
                      ": expected \"first_order\", \"projected\" or \"position_problem\", got \"" + correction +
@@ -83,6 +88,7 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   resolved_ = nlohmann::json::object();
   noise.writeTo(resolved_);
   resolved_["formulation"] = formulation;
+  if (formulation == "ali3p") resolved_["penalty"] = penalty;
   resolved_["correction"] = correction;
   resolved_["linear_solver"] = linearSolverName;
   resolved_["update"] = updateMode;
@@ -119,6 +125,7 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   if (formulation == "ali3p") {
     Ali3pOptions ali3p;
     ali3p.linearSolver = linearSolver;
+    ali3p.penalty = penalty;
     ali3p.startFromGivenAcceleration = startAcceleration == "given";
     stepper_ = makeAli3p(*model_, ali3p);
   } else {
@@ -306,7 +313,7 @@ void ErrorEkf::step(const Measurement& measurement) {
   kinematics_->setTime(state_.t);
   if (positionProblemCorrection_) {
     scatterAdd(dxFull_.head(f), ind, state_.q);
-    const auto position = kinematics_->solvePosition(state_.q);
+    const auto position = kinematics_->solvePosition(state_.q, false);  // R at the corrected q is not needed
     if (!position.converged) ++health_.nonConvergedIterations;
   } else {
     if (measurement.any()) {

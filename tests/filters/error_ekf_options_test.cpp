@@ -102,6 +102,11 @@ TEST_CASE("errorEKF: excluded DOFs leave the error state and follow the dynamics
     // The projected correction bypasses the independent velocities heading_velocity turns.
     setup.parameters = {{"correction", "projected"}, {"heading_velocity", {{"angle", "yaw"}}}};
     CHECK_THROWS_WITH(bad.initialize(setup), Catch::Contains("heading_velocity") && Catch::Contains("not supported together"));
+    // The penalty is ALI3-P's: positive, and not with another formulation.
+    setup.parameters = {{"penalty", -1.0}};
+    CHECK_THROWS_WITH(bad.initialize(setup), Catch::Contains("penalty"));
+    setup.parameters = {{"penalty", 1e10}, {"formulation", "matrixr"}};
+    CHECK_THROWS_WITH(bad.initialize(setup), Catch::Contains("penalty") && Catch::Contains("matrixr"));
   }
 }
 

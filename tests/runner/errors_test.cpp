@@ -259,6 +259,18 @@ TEST_CASE("errors: excluded_dofs that are not DOFs of the model", "[runner][erro
   refused(excluded({"theta"}), {at, "parameters/excluded_dofs: every DOF is excluded"});
 }
 
+TEST_CASE("errors: an errorEKF penalty that is not positive, or not for ALI3-P", "[runner][errors]") {
+  const auto withParameters = [](const json& parameters) {
+    json study = smallStudy();
+    study["filters"][0]["parameters"] = parameters;
+    return study;
+  };
+  const std::string at = "bad.json: /filters/0/parameters: filter 'errorEKF' on sensor set 'gyro coupler': ";
+  refused(withParameters({{"penalty", -1.0}}), {at, "parameters/penalty: expected a positive number, got -1"});
+  refused(withParameters({{"penalty", 1e10}, {"formulation", "matrixr"}}),
+          {at, "parameters/penalty: expected no penalty with \"formulation\": \"matrixr\" (the penalty α is ALI3-P's), got one"});
+}
+
 TEST_CASE("errors: a gate_chi2 that is not positive, or on a filter without gates", "[runner][errors]") {
   refused(sensor(smallStudy(), "gate_chi2", -1),
           {"bad.json: /sensor_sets/0/sensors/0/gate_chi2: expected a positive number (chi-square threshold per channel, "

@@ -381,3 +381,27 @@ TEST_CASE("vehicle: the car-park loop stays inside the car park", "[vehicle][dyn
   CHECK(vMin > 4.0);
   CHECK(vMax < 9.0);
 }
+
+TEST_CASE("vehicle: a larger ALI3-P penalty gives the same trajectory in fewer Newton iterations",
+          "[vehicle][dynamics]") {
+  // Each iteration shrinks the constraint-force error by about ‖M‖/(αΔt²/4·σ²(Φq)): with a
+  // 480 kg chassis the reference's α = 1e9 leaves a factor of order 0.1 per iteration, 1e10 one
+  // of order 0.01 (docs/filters.md, errorEKF "penalty").
+  const VehicleModel model = vt::makeModel({{"maneuver", maneuverFile("slalom.csv")}, {"initial_speed_m_s", 6.0}});
+  const mbobs::State s0 = initial(model);
+  mbobs::Ali3pOptions reference, heavy;
+  heavy.penalty = 1e10;
+  auto a = mbobs::makeAli3p(model, reference);
+  auto b = mbobs::makeAli3p(model, heavy);
+  const Run ra = run(model, *a, s0, 8.0);
+  const Run rb = run(model, *b, s0, 8.0);
+  double difference = 0.0;
+  for (std::size_t i = 0; i < ra.states.size(); ++i)
+    difference = std::max(difference, (ra.states[i].q - rb.states[i].q).cwiseAbs().maxCoeff());
+  WARN("α = 1e9: " << ra.meanIterations << " iterations per step, 1e10: " << rb.meanIterations
+                   << "; largest difference in q over 8 s " << difference);
+  CHECK(ra.nonConverged == 0);
+  CHECK(rb.nonConverged == 0);
+  CHECK(difference < 1e-8);
+  CHECK(rb.meanIterations < ra.meanIterations - 0.5);
+}

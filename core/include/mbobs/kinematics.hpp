@@ -46,8 +46,10 @@ public:
 
   /// Newton–Raphson on the dependent entries of q (the independent ones are kept), starting
   /// from q as given. Does not throw on non-convergence: the report says so. Leaves the
-  /// workspace at the returned q (as setConfiguration). Throws NumericalError if Φd is singular.
-  PositionSolveReport solvePosition(VectorRef q);
+  /// workspace at the returned q (as setConfiguration, or as factorizeAt with
+  /// computeNullSpace = false, for callers that need only the velocity problem: f solves
+  /// fewer). Throws NumericalError if Φd is singular.
+  PositionSolveReport solvePosition(VectorRef q, bool computeNullSpace = true);
 
   /// The instant of the driving constraints b(t) (no effect on models without them).
   void setTime(double t);
