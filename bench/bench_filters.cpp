@@ -1,8 +1,10 @@
 // One step of every filter on every model, and one step of the bare multibody simulation beside
 // it (spec §7.4 asks for µs per step and seconds per simulated second).
 //
-//   sim/<model>               one ALI3-P step of the filter's model, the stepper errorEKF uses
-//                             ("ali3p": linear algebra chosen automatically)
+//   sim/<model>               one step of the bare multibody simulation of the motion the
+//                             filter tracks (bench_support.hpp, BareMotion::tracked): ALI3-P,
+//                             the stepper errorEKF uses; the baseline of every ratio
+//   sim-uncorrected/<model>   the same for the filter's model on its own, uncorrected motion
 //   filter/<filter>/<model>   one filter step (prediction, update with the readings of that step,
 //                             correction), readings at every step; errorEKF-projected is errorEKF
 //                             with the projected correction
@@ -40,25 +42,26 @@ void setSizeCounters(benchmark::State& st, const bench::Scenario& sc) {
   st.counters["n"] = sc.filterModel->coordinateCount();
   st.counters["f"] = sc.filterModel->dofCount();
   st.counters["channels"] = sc.filterSensors.dimension();
+  st.counters["dt_s"] = sc.dt;
 }
 
-void runSimulation(benchmark::State& st, const bench::ModelSpec& spec) {
+void runSimulation(benchmark::State& st, const bench::ModelSpec& spec, bench::BareMotion motion) {
   const auto sc = scenarioOf(spec);
-  auto stepper = mbobs::makeFormulation(*sc->filterModel, "ali3p");
-  mbobs::State state = sc->setup.initial;
-  stepper->reset();
+  auto bare = bench::bareSimulation(*sc, motion);
+  auto& stepper = bare.stepper;
+  mbobs::State state = bare.initial;
   std::size_t k = 0;
   long iterations = 0, allocations = 0;
   try {
     for (auto _ : st) {
       if (k == bench::kSteps) {
-        state = sc->setup.initial;
+        state = bare.initial;
         stepper->reset();
         k = 0;
       }
       bench::allocations = 0;
       bench::counting = true;
-      iterations += stepper->step(state, bench::kDt).iterations;
+      iterations += stepper->step(state, sc->dt).iterations;
       bench::counting = false;
       allocations += bench::allocations.load();
       ++k;
@@ -98,7 +101,7 @@ void runFilter(benchmark::State& st, const bench::ModelSpec& spec, const bench::
   };
 #endif
   mbobs::FilterSetup setup = sc->setup;
-  setup.parameters = filterSpec.parameters;
+  setup.parameters = bench::parametersOn(spec, filterSpec.name, filterSpec.parameters);
   long iterations = 0;  // ALI3-P Newton iterations inside errorEKF (every variant)
   auto countIterations = [&] {
 #ifdef HAVE_MBOBS_FILTER_ERROREKF
@@ -170,8 +173,11 @@ int main(int argc, char** argv) {
   const auto filterSpecs = bench::filters();
   for (const auto& spec : specs) {
     benchmark::RegisterBenchmark(("sim/" + spec.name).c_str(),
-                                 [spec](benchmark::State& st) { runSimulation(st, spec); })
+                                 [spec](benchmark::State& st) { runSimulation(st, spec, bench::BareMotion::tracked); })
         ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("sim-uncorrected/" + spec.name).c_str(), [spec](benchmark::State& st) {
+      runSimulation(st, spec, bench::BareMotion::uncorrected);
+    })->Unit(benchmark::kMicrosecond);
     for (const auto& filterSpec : filterSpecs)
       benchmark::RegisterBenchmark(("filter/" + filterSpec.name + "/" + spec.name).c_str(),
                                    [spec, filterSpec](benchmark::State& st) { runFilter(st, spec, filterSpec, false); })

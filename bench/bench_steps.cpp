@@ -1,11 +1,12 @@
 // A fixed number of steps of one bench_filters case, for instruction counts under callgrind
 // (deterministic, unlike wall-clock time on a shared machine):
 //
-//   bench_steps MODEL sim|FILTER [STEPS] [FILTER-PARAMETERS-JSON]
+//   bench_steps MODEL sim|sim-uncorrected|FILTER [STEPS] [FILTER-PARAMETERS-JSON]
 //
 // builds the case's scenario as bench_filters does (bench_support.hpp), then runs STEPS steps
 // (default 400, the 2 s of the scenario, at most that) of the bare ALI3-P simulation of the
-// filter's model ("sim") or of the named filter, inside the function countedSteps. Count only
+// motion the filter tracks ("sim"), of the filter's model on its own uncorrected motion
+// ("sim-uncorrected"; bench_support.hpp, BareMotion) or of the named filter, inside the function countedSteps. Count only
 // those with
 //
 //   valgrind --tool=callgrind --toggle-collect='*countedSteps*' build/bin/bench_steps fourbar errorEKF
@@ -23,11 +24,11 @@ namespace {
 // Kept out of line so that callgrind can collect exactly these steps.
 __attribute__((noinline)) long countedSteps(mbobs::TimeStepper* stepper, mbobs::Filter* filter,
                                             mbobs::State& state, const std::vector<mbobs::Measurement>& readings,
-                                            std::size_t steps) {
+                                            std::size_t steps, double dt) {
   long iterations = 0;
   for (std::size_t k = 0; k < steps; ++k) {
     if (stepper)
-      iterations += stepper->step(state, bench::kDt).iterations;
+      iterations += stepper->step(state, dt).iterations;
     else
       filter->step(readings[k]);
   }
@@ -38,7 +39,7 @@ __attribute__((noinline)) long countedSteps(mbobs::TimeStepper* stepper, mbobs::
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s MODEL sim|FILTER [STEPS] [FILTER-PARAMETERS-JSON]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s MODEL sim|sim-uncorrected|FILTER [STEPS] [FILTER-PARAMETERS-JSON]\n", argv[0]);
     return 2;
   }
   const std::string modelName = argv[1], caseName = argv[2];
@@ -57,14 +58,16 @@ int main(int argc, char** argv) {
     mbobs::State state = scenario.setup.initial;
     std::unique_ptr<mbobs::TimeStepper> stepper;
     std::unique_ptr<mbobs::Filter> filter;
-    if (caseName == "sim") {
-      stepper = mbobs::makeFormulation(*scenario.filterModel, "ali3p");
-      stepper->reset();
+    if (caseName == "sim" || caseName == "sim-uncorrected") {
+      auto bare = bench::bareSimulation(scenario, caseName == "sim" ? bench::BareMotion::tracked
+                                                                     : bench::BareMotion::uncorrected);
+      stepper = std::move(bare.stepper);
+      state = bare.initial;
     } else {
       for (const auto& f : bench::filters())
         if (f.name == caseName) {
           filter = f.make();
-          scenario.setup.parameters = f.parameters;
+          scenario.setup.parameters = bench::parametersOn(*spec, f.name, f.parameters);
         }
       if (!filter) {
         std::fprintf(stderr, "bench_steps: unknown filter '%s'\n", caseName.c_str());
@@ -73,7 +76,7 @@ int main(int argc, char** argv) {
       if (argc > 4) scenario.setup.parameters = nlohmann::json::parse(argv[4]);
       filter->initialize(scenario.setup);
     }
-    long iterations = countedSteps(stepper.get(), filter.get(), state, scenario.readings, steps);
+    long iterations = countedSteps(stepper.get(), filter.get(), state, scenario.readings, steps, scenario.dt);
 #ifdef HAVE_MBOBS_FILTER_ERROREKF
     if (auto* e = dynamic_cast<mbobs::filters::ErrorEkf*>(filter.get())) iterations = e->phaseTimes().dynamicsIterations;
 #endif

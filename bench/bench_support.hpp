@@ -5,6 +5,7 @@
 // allocation counter (malloc interposed in the program, counting only while `counting` is set).
 #include <atomic>
 #include <cstdlib>
+#include <fstream>
 #include <functional>
 #include <memory>
 #include <string>
@@ -12,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mbobs/dynamics.hpp"
 #include "mbobs/estimation.hpp"
 #include "mbobs/filter.hpp"
 #include "mbobs/model.hpp"
@@ -83,7 +85,16 @@ struct ModelSpec {
   std::function<std::unique_ptr<mbobs::Model>()> make;
   std::vector<SensorSpec> sensors;
   std::string truthFormulation = "matrixr";  ///< of the scenario's truth (simulateGroundTruth)
+  double dt = kDt;                           ///< step of the truth, the readings and every case (s)
+  /// Filter parameters on this model by filter name (bench_support's filters()), replacing that
+  /// filter's defaults; a filter not named keeps them.
+  nlohmann::json filterParameters = nlohmann::json::object();
 };
+
+/// The parameters `filter` runs with on `model`.
+inline nlohmann::json parametersOn(const ModelSpec& model, const std::string& filter, const nlohmann::json& defaults) {
+  return model.filterParameters.contains(filter) ? model.filterParameters.at(filter) : defaults;
+}
 
 inline std::unique_ptr<mbobs::Sensor> makeSensor(const SensorSpec& s, const mbobs::Model& model) {
 #ifdef HAVE_MBOBS_SENSOR_GYROSCOPE
@@ -96,21 +107,49 @@ inline std::unique_ptr<mbobs::Sensor> makeSensor(const SensorSpec& s, const mbob
   return mbobs::PluginRegistry::instance().createSensor(s.plugin, model, s.parameters);
 }
 
-// The 14-DOF vehicle (a plugin: models/vehicle) on the car-park loop over the plane, with the
-// seed paper's wheel Hall sensors and GPS (the GPS reads every 4th step of 5 ms). Its truth is
-// integrated by ALI3-P: matrix R with the trapezoidal rule does not converge on this model.
+// The 14-DOF vehicle (a plugin: models/vehicle) as configs/vehicle-parking-lot.json drives it:
+// its model parameters (the car-park loop over the surveyed terrain), Δt = 4 ms, the seed
+// paper's wheel Hall sensors at every step and GPS at 50 Hz, and the filters' parameters of
+// that experiment, all read from the file (so the case follows the default experiment).
+// errorEKF-projected takes errorEKF's with "correction": "projected" and no heading_velocity
+// (which the projected correction does not support). Its truth is integrated by ALI3-P: matrix
+// R with the trapezoidal rule does not converge on this model. The bench's own model errors
+// (gravity, initial position) stand in for the experiment's truth_parameters.
 inline ModelSpec vehicle() {
+  const std::string dir = std::string(MBOBS_SOURCE_DIR) + "/configs";
+  std::ifstream file(dir + "/vehicle-parking-lot.json");
+  const auto experiment = nlohmann::json::parse(file);
+  auto modelParameters = experiment.at("model").at("parameters");
+  // The experiment's paths are relative to its folder.
+  const std::function<void(nlohmann::json&)> resolve = [&](nlohmann::json& v) {
+    if (v.is_string()) {
+      auto text = v.get<std::string>();
+      const std::string mark = "${experiment_dir}";
+      if (text.rfind(mark, 0) == 0) v = dir + text.substr(mark.size());
+    } else if (v.is_structured()) {
+      for (auto& child : v) resolve(child);
+    }
+  };
+  resolve(modelParameters);
   std::vector<SensorSpec> sensors;
-  for (const char* wheel : {"fl", "fr", "rl", "rr"})
-    sensors.push_back({"wheel_encoder", {{"attach", std::string("wheel_angle_") + wheel}}});
-  sensors.push_back({"gps", {{"attach", "chassis"}, {"period_s", 0.02}}});
+  for (const auto& s : experiment.at("sensor_sets").at(0).at("sensors")) {
+    auto parameters = s;
+    parameters.erase("plugin");
+    sensors.push_back({s.at("plugin").get<std::string>(), parameters});
+  }
   ModelSpec spec{"vehicle", "vehicle", 0,
-                 [] {
-                   return mbobs::PluginRegistry::instance().createModel(
-                       "vehicle", {{"maneuver", std::string(MBOBS_SOURCE_DIR) + "/configs/maneuvers/carpark-loop.csv"}});
-                 },
+                 [modelParameters] { return mbobs::PluginRegistry::instance().createModel("vehicle", modelParameters); },
                  sensors};
   spec.truthFormulation = "ali3p";
+  spec.dt = experiment.at("dt").get<double>();
+  for (const auto& f : experiment.at("filters"))
+    spec.filterParameters[f.at("plugin").get<std::string>()] = f.value("parameters", nlohmann::json::object());
+  if (spec.filterParameters.contains("errorEKF")) {
+    auto projected = spec.filterParameters["errorEKF"];
+    projected["correction"] = "projected";
+    projected.erase("heading_velocity");
+    spec.filterParameters["errorEKF-projected"] = projected;
+  }
   return spec;
 }
 
@@ -178,6 +217,11 @@ struct Scenario {
   mbobs::GroundTruth groundTruth;
   std::vector<mbobs::Measurement> readings;
   mbobs::FilterSetup setup;
+  /// The truth's initial state: where the bare simulation of the tracked motion starts.
+  mbobs::State truthInitial;
+  double dt = kDt;  ///< s
+  /// ALI3-P's penalty α in errorEKF on this model, which the bare simulation uses too.
+  double penalty = mbobs::Ali3pOptions{}.penalty;
 
   explicit Scenario(const ModelSpec& spec) {
     truth = spec.make();
@@ -188,14 +232,49 @@ struct Scenario {
       truthSensors.add(makeSensor(s, *truth));
       filterSensors.add(makeSensor(s, *filterModel));
     }
-    groundTruth = mbobs::simulateGroundTruth(*truth, *filterModel, kDt * static_cast<double>(kSteps), kDt,
+    dt = spec.dt;
+    penalty = parametersOn(spec, "errorEKF", nlohmann::json::object()).value("penalty", penalty);
+    groundTruth = mbobs::simulateGroundTruth(*truth, *filterModel, dt * static_cast<double>(kSteps), dt,
                                              spec.truthFormulation);
     readings = mbobs::synthesizeMeasurements(truthSensors, groundTruth, 10);
+    const auto& row = groundTruth.truth;
+    truthInitial.q = row.q.row(0).transpose();
+    truthInitial.qp = row.qp.row(0).transpose();
+    truthInitial.qpp = row.qpp.row(0).transpose();
+    truthInitial.t = row.t.front();
     setup = mbobs::makeFilterSetup(*filterModel, filterSensors,
-                                   Eigen::VectorXd::Ones(filterSensors.dimension()), kDt,
+                                   Eigen::VectorXd::Ones(filterSensors.dimension()), dt,
                                    nlohmann::json::object());
   }
 };
+
+// ---- the bare multibody simulation a filter step is compared with ----------------------------
+// Both use the stepper errorEKF uses (ALI3-P, linear algebra chosen automatically, errorEKF's
+// penalty on that model), whose cost
+// per step is its Newton iterations times a fixed cost per iteration; the iterations depend on
+// the motion (how well the trapezoidal predictor guesses the next step).
+//  - tracked: the truth model from the truth's initial state, i.e. the motion the filter follows
+//    (its model has the same structure and differs only in gravity). The baseline of the
+//    "filter over bare" ratios: the same drive, the filter's extra work only.
+//  - uncorrected: the filter's model from its own wrong initial state, a different motion (the
+//    four-bar released π/16 off swings more slowly and needs 2.0 iterations a step against 2.65
+//    on the tracked motion; bench_steps prints them).
+enum class BareMotion { tracked, uncorrected };
+
+struct BareSimulation {
+  std::unique_ptr<mbobs::TimeStepper> stepper;
+  mbobs::State initial;
+};
+
+inline BareSimulation bareSimulation(const Scenario& sc, BareMotion motion) {
+  const bool tracked = motion == BareMotion::tracked;
+  mbobs::Ali3pOptions options;
+  options.penalty = sc.penalty;
+  BareSimulation out{mbobs::makeAli3p(tracked ? *sc.truth : *sc.filterModel, options),
+                     tracked ? sc.truthInitial : sc.setup.initial};
+  out.stepper->reset();
+  return out;
+}
 
 // ---- the filters of this build ----------------------------------------------------------------
 struct FilterSpec {
