@@ -13,7 +13,7 @@ endforeach()
 target_include_directories(${MBOBS_BENCH_TARGET} PRIVATE ${CMAKE_CURRENT_LIST_DIR})
 # The vehicle case loads its model and sensors as plugins and reads its maneuver from the sources.
 target_compile_definitions(${MBOBS_BENCH_TARGET} PRIVATE MBOBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-foreach(plugin mbobs_vehicle mbobs_gps mbobs_wheel_encoder)
+foreach(plugin mbobs_vehicle mbobs_gps mbobs_wheel_encoder mbobs_imu)
   if(TARGET ${plugin})
     add_dependencies(${MBOBS_BENCH_TARGET} ${plugin})
   endif()

@@ -13,7 +13,9 @@
 // Models: the linkages (four-bar with a gyroscope on the coupler, five-bar with gyroscopes on
 // both couplers), the closed chain at N = 2 … 64 rods (gyroscope on the last rod, encoder on the
 // first), the pendulum chain at N = 2 … 16 links (a gyroscope on every link) and the vehicle
-// (plugin; wheel Hall sensors and GPS; its truth by ALI3-P). Every case owns
+// (plugin; wheel Hall sensors and GPS; its truth by ALI3-P), and vehicle-imu, the vehicle with the
+// IMU set of configs/vehicle-parking-lot.json, whose errorEKF case (and phases) runs with that
+// experiment's errorEKF parameters (the dynamic acceleration Jacobian). Every case owns
 // its scenario (truth, filter model with the gravity and initial-position errors, 2 s of
 // readings), built once before timing; after 400 steps the filter is initialized again with the
 // timer paused, so every case times the same 2 s. Counters: n (coordinates), f (DOFs),
@@ -98,7 +100,8 @@ void runFilter(benchmark::State& st, const bench::ModelSpec& spec, const bench::
   };
 #endif
   mbobs::FilterSetup setup = sc->setup;
-  setup.parameters = filterSpec.parameters;
+  setup.parameters = filterSpec.name == "errorEKF" && !spec.errorEkfParameters.is_null() ? spec.errorEkfParameters
+                                                                                         : filterSpec.parameters;
   long iterations = 0;  // ALI3-P Newton iterations inside errorEKF (every variant)
   auto countIterations = [&] {
 #ifdef HAVE_MBOBS_FILTER_ERROREKF

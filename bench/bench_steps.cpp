@@ -5,7 +5,8 @@
 //
 // builds the case's scenario as bench_filters does (bench_support.hpp), then runs STEPS steps
 // (default 400, the 2 s of the scenario, at most that) of the bare ALI3-P simulation of the
-// filter's model ("sim") or of the named filter, inside the function countedSteps. Count only
+// filter's model ("sim") or of the named filter (errorEKF with the case's own parameters where it
+// has them: vehicle-imu), inside the function countedSteps. Count only
 // those with
 //
 //   valgrind --tool=callgrind --toggle-collect='*countedSteps*' build/bin/bench_steps fourbar errorEKF
@@ -64,7 +65,8 @@ int main(int argc, char** argv) {
       for (const auto& f : bench::filters())
         if (f.name == caseName) {
           filter = f.make();
-          scenario.setup.parameters = f.parameters;
+          scenario.setup.parameters =
+              f.name == "errorEKF" && !spec->errorEkfParameters.is_null() ? spec->errorEkfParameters : f.parameters;
         }
       if (!filter) {
         std::fprintf(stderr, "bench_steps: unknown filter '%s'\n", caseName.c_str());

@@ -5,8 +5,10 @@
 // allocation counter (malloc interposed in the program, counting only while `counting` is set).
 #include <atomic>
 #include <cstdlib>
+#include <fstream>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -83,6 +85,9 @@ struct ModelSpec {
   std::function<std::unique_ptr<mbobs::Model>()> make;
   std::vector<SensorSpec> sensors;
   std::string truthFormulation = "matrixr";  ///< of the scenario's truth (simulateGroundTruth)
+  /// Parameters of the "errorEKF" case (and its phases) on this model instead of the defaults;
+  /// null: the defaults.
+  nlohmann::json errorEkfParameters = nullptr;
 };
 
 inline std::unique_ptr<mbobs::Sensor> makeSensor(const SensorSpec& s, const mbobs::Model& model) {
@@ -111,6 +116,29 @@ inline ModelSpec vehicle() {
                  },
                  sensors};
   spec.truthFormulation = "ali3p";
+  return spec;
+}
+
+// The errorEKF parameters of a shipped experiment (its first "errorEKF" filter entry).
+inline nlohmann::json shippedErrorEkfParameters(const std::string& experiment) {
+  const std::string file = std::string(MBOBS_SOURCE_DIR) + "/configs/" + experiment;
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file + ": cannot open");
+  const auto json = nlohmann::json::parse(in);
+  for (const auto& filter : json.at("filters"))
+    if (filter.at("plugin") == "errorEKF") return filter.at("parameters");
+  throw std::runtime_error(file + ": no errorEKF filter");
+}
+
+// The vehicle of vehicle() with the IMU set of configs/vehicle-parking-lot.json (accelerometer
+// and gyroscope at the chassis every step, the four wheel Hall sensors, GPS every 4th step),
+// and errorEKF with that experiment's parameters (the dynamic acceleration Jacobian, 14 error
+// states, sequential updates, the position-problem correction, heading_velocity).
+inline ModelSpec vehicleImu() {
+  ModelSpec spec = vehicle();
+  spec.name = "vehicle-imu";
+  spec.sensors.insert(spec.sensors.begin(), {"imu", {{"attach", "chassis"}, {"period_s", kDt}}});
+  spec.errorEkfParameters = shippedErrorEkfParameters("vehicle-parking-lot.json");
   return spec;
 }
 
@@ -163,7 +191,10 @@ inline std::vector<ModelSpec> benchmarkModels() {
     mbobs::PluginRegistry::instance().discover();
     bool found = false;
     for (const auto& p : mbobs::PluginRegistry::instance().plugins()) found = found || p.name == "vehicle";
-    if (found) out.push_back(vehicle());
+    if (found) {
+      out.push_back(vehicle());
+      out.push_back(vehicleImu());
+    }
   } catch (const std::exception&) {
   }
   return out;
