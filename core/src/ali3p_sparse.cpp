@@ -4,8 +4,9 @@
 // assembled on a fixed pattern and factorized by sparse Cholesky (CHOLMOD). T is symmetric
 // positive definite when M and C are symmetric positive semi-definite, K is symmetric and small
 // against the other terms, and no direction is both massless and unconstrained (the angle
-// coordinates are tied by their constraints); the sparse path takes the symmetric part of K, C
-// and M on trust (it reads one triangle of each).
+// coordinates are tied by their constraints); the sparse path uses the symmetric parts of K and
+// C (SparseEvaluation::forceJacobians forms them) and takes M's symmetry on trust (it reads one
+// triangle of each).
 //
 // Symbolic work once per stepper (patterns, the fill-reducing ordering and the factor's
 // structure, the map from each term to its slot of T); per Newton iteration only the numeric

@@ -1,5 +1,8 @@
 #include "sparse_evaluation.hpp"
 
+#include <string>
+#include <vector>
+
 namespace mbobs::detail {
 
 namespace {
@@ -30,6 +33,21 @@ SparseEvaluation::SparseEvaluation(const Model& model)
   check(jacobian_, m, n, model, "the constraint Jacobian");
   check(mass_, n, n, model, "the mass matrix");
   check(force_, n, n, model, "the force Jacobians");
+  // The entry of (c, r) for each entry (r, c), for the symmetric parts.
+  std::vector<int> slot(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), -1);
+  for (std::size_t k = 0; k < force_.size(); ++k)
+    slot[static_cast<std::size_t>(force_.row[k]) * static_cast<std::size_t>(n) + static_cast<std::size_t>(force_.col[k])] =
+        static_cast<int>(k);
+  forceTranspose_.resize(force_.size());
+  for (std::size_t k = 0; k < force_.size(); ++k) {
+    const int t = slot[static_cast<std::size_t>(force_.col[k]) * static_cast<std::size_t>(n) +
+                       static_cast<std::size_t>(force_.row[k])];
+    if (t < 0)
+      throw InputError("model '" + model.name() + "': the sparsity pattern of the force Jacobians has entry (" +
+                       std::to_string(force_.row[k]) + ", " + std::to_string(force_.col[k]) +
+                       ") but not its transpose: expected both triangles");
+    forceTranspose_[k] = t;
+  }
   if (!native_) {
     denseMN_.resize(m, n);
     denseNN_.resize(n, n);
@@ -57,10 +75,22 @@ void SparseEvaluation::massMatrix(ConstVectorRef q, VectorRef values) {
 
 void SparseEvaluation::forceJacobians(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef k,
                                       VectorRef c) {
-  if (native_) return model_.forceJacobianValues(q, qp, t, k, c);
-  model_.forceJacobians(q, qp, t, denseNN_, denseNN2_);
-  pick(force_, denseNN_, k);
-  pick(force_, denseNN2_, c);
+  if (native_) {
+    model_.forceJacobianValues(q, qp, t, k, c);
+  } else {
+    model_.forceJacobians(q, qp, t, denseNN_, denseNN2_);
+    pick(force_, denseNN_, k);
+    pick(force_, denseNN2_, c);
+  }
+  // Symmetric parts: each pair (r, c), (c, r) gets its mean (a no-op on symmetric K and C).
+  for (std::size_t e = 0; e < forceTranspose_.size(); ++e) {
+    const auto t2 = static_cast<Eigen::Index>(forceTranspose_[e]);
+    const auto e2 = static_cast<Eigen::Index>(e);
+    if (t2 <= e2) continue;
+    const double kMean = 0.5 * (k[e2] + k[t2]), cMean = 0.5 * (c[e2] + c[t2]);
+    k[e2] = k[t2] = kMean;
+    c[e2] = c[t2] = cMean;
+  }
 }
 
 }  // namespace mbobs::detail

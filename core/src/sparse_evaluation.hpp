@@ -3,6 +3,8 @@
 // path. A model with hasSparseStructure() fills the values itself; for any other model the
 // dense methods are evaluated into workspaces held here and the pattern entries picked, so
 // neither allocates per call. Also the sparse products the formulations need.
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "mbobs/model.hpp"
@@ -20,12 +22,16 @@ public:
   void jacobian(ConstVectorRef q, VectorRef values);
   void jacobianDot(ConstVectorRef q, ConstVectorRef v, VectorRef values);
   void massMatrix(ConstVectorRef q, VectorRef values);
+  /// The SYMMETRIC PARTS ½(K + Kᵀ), ½(C + Cᵀ) on forcePattern(): the sparse ALI3-P tangent is
+  /// a Cholesky factorization that reads one triangle, and its mass-orthogonal projections must
+  /// use the same W as the tangent (a quasi-Newton iteration for a model with unsymmetric K, C).
   void forceJacobians(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef k, VectorRef c);
 
 private:
   const Model& model_;
   bool native_;
   SparsityPattern jacobian_, mass_, force_;
+  std::vector<int> forceTranspose_;  ///< entry of (c, r) for entry (r, c) of force_
   Eigen::MatrixXd denseMN_, denseNN_, denseNN2_;
 };
 

@@ -12,8 +12,10 @@
 /// vehicle's x and y reach the forces only through the terrain height under the tyres (slope ×
 /// tyre stiffness, about 20 m/s² per metre on a 2 % grade), so with that column a force-model
 /// error of 1 m/s² would pin the horizontal position to centimetres against the GPS.
-/// Cost per step with acceleration readings: K and C (dense n×n), two n×n·n×f products and a
-/// Cholesky of M̄ (f×f); no allocation after construction.
+/// Cost per step with acceleration readings, on a model with a sparse structure: M, K and C on
+/// their patterns (no n×n matrix), one f-vector update per pattern entry for M R, K R and C R,
+/// three f×n·n×f products and a Cholesky of M̄ (f×f); without one, M, K and C dense and three
+/// n×n·n×f products. No allocation after construction.
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -26,17 +28,31 @@ namespace mbobs::filters {
 class AccelerationSensitivity {
 public:
   AccelerationSensitivity() = default;
+  /// How M, K and C are evaluated: on the model's sparse patterns or dense; automatic = sparse
+  /// when the model has a sparse structure (the two agree to round-off).
+  enum class Path { automatic, sparse, dense };
   /// `kinematicOnly`: positions in independentIndices() of the DOFs without a ∂z̈/∂z column.
-  AccelerationSensitivity(const Model& model, std::vector<int> kinematicOnly);
+  AccelerationSensitivity(const Model& model, std::vector<int> kinematicOnly, Path path = Path::automatic);
   /// Evaluates ∂z̈/∂z and ∂z̈/∂ż at (q, q̇, t) with R (n×f) of the same q.
   void compute(const Eigen::VectorXd& q, const Eigen::VectorXd& qp, double t, const Eigen::MatrixXd& R);
   const Eigen::MatrixXd& byPosition() const { return dz_; }  ///< f×f
   const Eigen::MatrixXd& byVelocity() const { return dzp_; }  ///< f×f
 
+  bool sparse() const { return sparse_; }
+
 private:
+  void factorizeReducedMass();
+
   const Model* model_ = nullptr;
   std::vector<int> kinematicOnly_;
-  Eigen::MatrixXd M_, K_, C_, work_, reducedMass_, dz_, dzp_;
+  bool sparse_ = false;
+  // Sparse path: the patterns, their values, Rᵀ (f×n) and (M R)ᵀ, (K R)ᵀ, (C R)ᵀ (f×n each).
+  SparsityPattern massPattern_, forcePattern_;
+  Eigen::VectorXd massValues_, kValues_, cValues_;
+  Eigen::MatrixXd Rt_, massWork_, kWork_, cWork_;
+  // Dense path: M, K, C (n×n) and one n×f product at a time.
+  Eigen::MatrixXd M_, K_, C_, work_;
+  Eigen::MatrixXd reducedMass_, dz_, dzp_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
 };
 

@@ -31,7 +31,8 @@
 /// Cost: without acceleration sensors the sensor Jacobians need only R and ∂q̇/∂z
 /// (KinematicDerivatives::computeVelocityLevel), so a step is one ALI3-P step plus O(n) work
 /// for a fixed number of DOFs and channels on the sparse path. "acceleration_jacobian": "dynamic"
-/// adds K, C (dense n×n) and O(n²f) products at every step with acceleration readings.
+/// adds M, K and C and their products with R at every step with acceleration readings: on their
+/// sparse patterns, O(nnz·f + n·f²), for a model with a sparse structure; dense (O(n²f)) otherwise.
 #include <memory>
 
 #include "acceleration_sensitivity.hpp"

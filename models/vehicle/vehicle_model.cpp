@@ -164,9 +164,6 @@ void VehicleModel::build() {
       for (int c : rows) force.emplace(c, r);
   }
   toPattern(force, forcePattern_, forceSlot_);
-  forceTranspose_.resize(forcePattern_.size());
-  for (std::size_t e = 0; e < forcePattern_.size(); ++e)
-    forceTranspose_[e] = forceSlot_[static_cast<std::size_t>(forcePattern_.col[e] * n + forcePattern_.row[e])];
 }
 
 std::vector<std::string> VehicleModel::coordinateNames() const {
@@ -634,15 +631,6 @@ void VehicleModel::forceJacobianValues(ConstVectorRef q, ConstVectorRef qp, doub
   addForceJacobians(
       q, qp, t, [&](int r, int c, double value) { kValues[forceSlot_[static_cast<std::size_t>(r * n + c)]] += value; },
       [&](int r, int c, double value) { cValues[forceSlot_[static_cast<std::size_t>(r * n + c)]] += value; });
-  // Symmetric parts (see the header): each pair (r, c), (c, r) gets its mean.
-  for (std::size_t e = 0; e < forceTranspose_.size(); ++e) {
-    const auto t2 = static_cast<Eigen::Index>(forceTranspose_[e]);
-    const auto e2 = static_cast<Eigen::Index>(e);
-    if (t2 <= e2) continue;
-    const double kMean = 0.5 * (kValues[e2] + kValues[t2]), cMean = 0.5 * (cValues[e2] + cValues[t2]);
-    kValues[e2] = kValues[t2] = kMean;
-    cValues[e2] = cValues[t2] = cMean;
-  }
 }
 
 double VehicleModel::potentialEnergy(ConstVectorRef q) const {

@@ -80,12 +80,12 @@
 /// TyreForces and ContactSlip derivatives), with two documented exceptions: the terrain's normal
 /// is taken as locally constant (exact on a plane and inside a mesh triangle), and the aligning
 /// moment Mz enters with its value only (TyreForces has no Mz derivatives; the Magic Formula of
-/// tyre/ has Mz = 0). These K and C are not symmetric (tyres, gyroscopic terms). The sparse
-/// structure gives their SYMMETRIC PARTS, ½(K + Kᵀ) and ½(C + Cᵀ), in forceJacobianValues: the
-/// sparse ALI3-P tangent is a Cholesky factorization that reads one triangle, and its
-/// mass-orthogonal projections must use the same W as its tangent. The sparse path's Newton
-/// iteration is therefore a quasi-Newton one (tests/vehicle: it still converges in a few
-/// iterations); the dense path uses the exact matrices.
+/// tyre/ has Mz = 0). These K and C are not symmetric (tyres, gyroscopic terms);
+/// forceJacobianValues gives the same exact values on the sparse pattern. The sparse ALI3-P takes
+/// their SYMMETRIC PARTS, ½(K + Kᵀ) and ½(C + Cᵀ) (its tangent is a Cholesky factorization that
+/// reads one triangle, and its mass-orthogonal projections must use the same W as its tangent),
+/// so the sparse path's Newton iteration is a quasi-Newton one (tests/vehicle: it still converges
+/// in a few iterations); the dense path uses the exact matrices.
 ///
 /// Inputs: a maneuver CSV (maneuver.hpp) named by the parameter "maneuver". Outputs (outputNames):
 /// speed, yaw rate, sideslip, accelerations, per-corner travel, loads, wheel speeds, slips and
@@ -196,7 +196,7 @@ public:
   void constraintJacobianValues(ConstVectorRef q, VectorRef values) const override;
   void constraintJacobianDotValues(ConstVectorRef q, ConstVectorRef v, VectorRef values) const override;
   void massMatrixValues(ConstVectorRef q, VectorRef values) const override;
-  /// The symmetric parts of K and C (see above).
+  /// K and C exactly as forceJacobians (not symmetrized; see above).
   void forceJacobianValues(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef kValues,
                            VectorRef cValues) const override;
 
@@ -243,7 +243,6 @@ private:
   Eigen::Matrix3d secondMoments_;  ///< J
   SparsityPattern jacobianPattern_, massPattern_, forcePattern_;
   std::vector<int> massSlot_, forceSlot_;  ///< n×n (row-major) → pattern entry, −1 if none
-  std::vector<int> forceTranspose_;        ///< pattern entry of (c, r) for entry (r, c)
 };
 
 }  // namespace mbobs::vehicle

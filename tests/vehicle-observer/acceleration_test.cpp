@@ -1,7 +1,7 @@
 // The accelerometer on the vehicle: its reading from the integrator's q̈ against finite
 // differences of the truth's velocities, and the first-order dynamic sensitivity ∂z̈/∂(z, ż)
 // that errorEKF's "acceleration_jacobian": "dynamic" uses, against finite differences of the
-// matrix-R accelerations.
+// matrix-R accelerations; its sparse path (M, K, C on the model's patterns) against the dense one.
 #include <cmath>
 
 #include <catch2/catch.hpp>
@@ -110,4 +110,34 @@ TEST_CASE("vehicle observer: the dynamic acceleration sensitivity matches finite
     INFO("DOF " << j);
     CHECK(std::abs(sensitivity.byPosition()(j, j) - byPosition(j, j)) < 0.02 * std::abs(byPosition(j, j)) + 1e-6);
   }
+}
+
+TEST_CASE("vehicle observer: the dynamic acceleration sensitivity is the same on the sparse and the dense path",
+          "[vehicle][observer][imu]") {
+  const auto e = carPark(1.0);
+  StudyFactory factory(e, false);
+  const auto model = factory.filterModel(0);
+  REQUIRE(model->hasSparseStructure());
+  // A driving, loaded state: 1 s into the car-park drive (tyres slipping, steering).
+  const auto g = mbobs::simulateGroundTruth(*model, *model, e.duration, e.dt, e.truthFormulation);
+  const Eigen::Index last = static_cast<Eigen::Index>(g.truth.size()) - 1;
+  const Eigen::VectorXd q = g.truth.q.row(last).transpose(), qp = g.truth.qp.row(last).transpose();
+  const double t = g.truth.t[static_cast<std::size_t>(last)];
+  mbobs::Kinematics kinematics(*model);
+  kinematics.setTime(t);
+  kinematics.setConfiguration(q);
+  using Path = mbobs::filters::AccelerationSensitivity::Path;
+  const std::vector<int> kinematicOnly = {0, 1};  // x, y as the shipped observer
+  mbobs::filters::AccelerationSensitivity sparse(*model, kinematicOnly), dense(*model, kinematicOnly, Path::dense);
+  CHECK(sparse.sparse());
+  CHECK_FALSE(dense.sparse());
+  sparse.compute(q, qp, t, kinematics.R());
+  dense.compute(q, qp, t, kinematics.R());
+  const double position = (sparse.byPosition() - dense.byPosition()).norm() / dense.byPosition().norm();
+  const double velocity = (sparse.byVelocity() - dense.byVelocity()).norm() / dense.byVelocity().norm();
+  INFO("sparse against dense (relative, Frobenius): position " << position << ", velocity " << velocity);
+  CHECK(dense.byPosition().norm() > 1.0);  // a loaded state: the tyre terms are there
+  CHECK(position < 1e-12);
+  CHECK(velocity < 1e-12);
+  CHECK(sparse.byPosition().col(0).isZero(0.0));
 }

@@ -37,7 +37,7 @@ void checkForceJacobians(const VehicleModel& model, std::uint32_t seed) {
     CHECK(vt::relativeError(C, Cfd) < 1e-6);
     CHECK((K - K.transpose()).cwiseAbs().maxCoeff() > 1.0);  // really not symmetric
 
-    // Sparse values: the symmetric parts, on a pattern that holds every non-zero.
+    // Sparse values: K and C themselves, on a symmetric pattern that holds every non-zero.
     const auto pattern = model.forceJacobianPattern();
     Eigen::VectorXd kv(static_cast<Eigen::Index>(pattern.size())), cv(kv.size());
     model.forceJacobianValues(s.q, s.qp, t, kv, cv);
@@ -48,8 +48,8 @@ void checkForceJacobians(const VehicleModel& model, std::uint32_t seed) {
       Cs(pattern.row[e], pattern.col[e]) = cv[static_cast<Eigen::Index>(e)];
       covered(pattern.row[e], pattern.col[e]) = 1;
     }
-    CHECK((Ks - 0.5 * (K + K.transpose())).cwiseAbs().maxCoeff() < 1e-9 * (1.0 + K.cwiseAbs().maxCoeff()));
-    CHECK((Cs - 0.5 * (C + C.transpose())).cwiseAbs().maxCoeff() < 1e-9 * (1.0 + C.cwiseAbs().maxCoeff()));
+    CHECK((Ks - K).cwiseAbs().maxCoeff() < 1e-9 * (1.0 + K.cwiseAbs().maxCoeff()));
+    CHECK((Cs - C).cwiseAbs().maxCoeff() < 1e-9 * (1.0 + C.cwiseAbs().maxCoeff()));
     for (int r = 0; r < n; ++r)
       for (int c = 0; c < n; ++c)
         if (K(r, c) != 0.0 || C(r, c) != 0.0) CHECK(covered(r, c) == 1);

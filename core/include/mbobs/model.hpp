@@ -184,7 +184,9 @@ public:
                                            VectorRef values) const;
   /// M(q) on massMatrixPattern().
   virtual void massMatrixValues(ConstVectorRef q, VectorRef values) const;
-  /// K and C on forceJacobianPattern().
+  /// K and C on forceJacobianPattern(), exactly as forceJacobians (not symmetrized: the sparse
+  /// ALI3-P takes their symmetric parts itself; errorEKF's dynamic acceleration Jacobian needs
+  /// the exact ones).
   virtual void forceJacobianValues(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef kValues,
                                    VectorRef cValues) const;
 
