@@ -61,6 +61,11 @@ int Model::coordinateIndex(const std::string& coordinate) const {
                    (list.empty() ? "(none)" : list));
 }
 
+void Model::inputs(double, VectorRef values) const {
+  if (values.size() != 0)
+    throw InputError("model '" + name() + "' has no inputs, asked for " + std::to_string(values.size()));
+}
+
 void Model::outputs(ConstVectorRef, ConstVectorRef, ConstVectorRef, double, VectorRef values) const {
   if (values.size() != 0)
     throw InputError("model '" + name() + "' has no outputs, asked for " + std::to_string(values.size()));

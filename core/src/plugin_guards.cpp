@@ -147,6 +147,12 @@ public:
   std::vector<SpatialBody> spatialBodies() const override {
     return call("Model::spatialBodies", [&] { return inner_->spatialBodies(); });
   }
+  std::vector<std::string> inputNames() const override {
+    return call("Model::inputNames", [&] { return inner_->inputNames(); });
+  }
+  void inputs(double t, VectorRef values) const override {
+    call("Model::inputs", [&] { inner_->inputs(t, values); });
+  }
   std::vector<std::string> outputNames() const override {
     return call("Model::outputNames", [&] { return inner_->outputNames(); });
   }

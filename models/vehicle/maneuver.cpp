@@ -56,6 +56,11 @@ std::string shortest(double x) {
 
 }  // namespace
 
+const std::vector<std::string>& Maneuver::inputColumns() {
+  static const std::vector<std::string> names(kColumns + 1, kColumns + 4);
+  return names;
+}
+
 Maneuver Maneuver::fromFile(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string() + ": cannot open the maneuver file");

@@ -5,7 +5,9 @@
 ///   t_s,steering_rad,drive_torque_Nm,brake_pressure_Pa
 ///
 /// and one row of four finite numbers per instant, times strictly increasing, brake pressure
-/// ≥ 0 (blank lines are allowed only at the end). Between rows the inputs are interpolated
+/// ≥ 0 (blank lines are allowed only at the end). The columns may come in any order among
+/// others, which are not read and may be empty: a recorded log (docs/vehicle-log-format.md,
+/// written by `mbobs record-log` with the inputs at every step) is a maneuver file too. Between rows the inputs are interpolated
 /// linearly; before the first and after the last row they hold the end values. The steering
 /// column is whatever the model's "steering_ratio" makes of it (road-wheel angle for ratio 1).
 /// Errors name the file and line ("slalom.csv:17: expected 4 numbers, got 3").
@@ -34,6 +36,10 @@ public:
   static Maneuver fromFile(const std::filesystem::path& file);
   /// Parses CSV text; `name` stands for the file in messages.
   static Maneuver fromText(const std::string& text, const std::string& name);
+
+  /// The input columns after t_s, in the order of ManeuverInputs (steering, torque, pressure):
+  /// the names a recorded log carries them under (Model::inputNames).
+  static const std::vector<std::string>& inputColumns();
 
   ManeuverInputs at(double t) const;
   bool empty() const { return t_.empty(); }

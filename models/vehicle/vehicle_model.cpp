@@ -224,6 +224,15 @@ void VehicleModel::drivingTerms(double t, VectorRef b, VectorRef bDot, VectorRef
   }
 }
 
+std::vector<std::string> VehicleModel::inputNames() const { return Maneuver::inputColumns(); }
+
+void VehicleModel::inputs(double t, VectorRef values) const {
+  if (values.size() != 3)
+    throw InputError("model 'vehicle' has 3 inputs, asked for " + std::to_string(values.size()));
+  const ManeuverInputs in = maneuver_->at(t);
+  values << in.steering, in.driveTorque, in.brakePressure;
+}
+
 double VehicleModel::driveTorque(int k, double t) const {
   if (isFront(k)) return 0.0;
   return 0.5 * (maneuver_->at(t).driveTorque + parameters_.driveTorqueBias);

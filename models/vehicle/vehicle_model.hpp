@@ -87,7 +87,8 @@
 /// so the sparse path's Newton iteration is a quasi-Newton one (tests/vehicle: it still converges
 /// in a few iterations); the dense path uses the exact matrices.
 ///
-/// Inputs: a maneuver CSV (maneuver.hpp) named by the parameter "maneuver". Outputs (outputNames):
+/// Inputs: a maneuver CSV (maneuver.hpp) named by the parameter "maneuver" (a recorded log with
+/// the input columns will do), reported by inputNames()/inputs() for record-log. Outputs (outputNames):
 /// speed, yaw rate, sideslip, accelerations, per-corner travel, loads, wheel speeds, slips and
 /// forces, steering angles. Bodies for sensors: "chassis" (r0, u, v, w).
 ///
@@ -188,6 +189,11 @@ public:
   void outputs(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, double t, VectorRef values) const override;
   nlohmann::json parameters() const override { return parameters_.toJson(); }
   std::unique_ptr<Model> withErrors(const ModelErrors& errors) const override;
+
+  /// Maneuver::inputColumns(): steering_rad, drive_torque_Nm, brake_pressure_Pa.
+  std::vector<std::string> inputNames() const override;
+  /// The maneuver at t (steering column as given, drive torque without drive_torque_bias_Nm).
+  void inputs(double t, VectorRef values) const override;
 
   bool hasSparseStructure() const override { return true; }
   SparsityPattern constraintJacobianPattern() const override { return jacobianPattern_; }

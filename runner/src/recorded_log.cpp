@@ -166,12 +166,25 @@ std::string recordLogCsv(const StudyFactory& factory, int set, int repetition) {
 
   const auto names = truth->coordinateNames();
   const int n = truth->coordinateCount();
+  // The model's inputs (the vehicle's maneuver), read back by the model from this log.
+  const auto inputNames = truth->inputNames();
+  Eigen::VectorXd input(static_cast<Eigen::Index>(inputNames.size()));
+  std::set<std::string> taken{kLogTimeColumn};
+  taken.insert(columns.begin(), columns.end());
+  for (int c = 0; c < n; ++c)
+    for (int kind = 0; kind < 3; ++kind) taken.insert(truthColumn(names[static_cast<std::size_t>(c)], kind));
+  for (const auto& name : inputNames)
+    if (name.empty() || name.find_first_of(",\"\r\n") != std::string::npos || !taken.insert(name).second)
+      throw InputError("model '" + truth->name() + "': input name \"" + name +
+                       "\" cannot be a log column: expected a non-empty name without ',', '\"' or line breaks "
+                       "that no other column of the log has");
   std::string out = kLogTimeColumn;
   // Appended piece by piece: `"," + name` trips a GCC 12 -Wrestrict false positive in Release.
-  for (const auto& column : columns) {
-    out += ',';
-    out += column;
-  }
+  for (const auto* group : {&inputNames, &columns})
+    for (const auto& column : *group) {
+      out += ',';
+      out += column;
+    }
   for (int c = 0; c < n; ++c)
     for (int kind = 0; kind < 3; ++kind) {
       out += ',';
@@ -183,6 +196,11 @@ std::string recordLogCsv(const StudyFactory& factory, int set, int repetition) {
   for (std::size_t i = 0; i < tr.size(); ++i) {
     line.clear();
     putNumber(line, tr.t[i]);
+    truth->inputs(tr.t[i], input);
+    for (const double u : input) {
+      line += ',';
+      putNumber(line, u);
+    }
     const Measurement* m = i == 0 ? nullptr : &readings[i - 1];
     for (std::size_t c = 0; c < columns.size(); ++c) {
       line += ',';

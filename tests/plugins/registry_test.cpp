@@ -202,7 +202,7 @@ TEST_CASE("a plugin built for another ABI version is refused", "[plugins]") {
   const auto message = messageOf<PluginError>([&] { registry.load(MBOBS_FIXTURE_WRONG_ABI); });
   INFO(message);
   CHECK(contains(message, "libmbobs_fixture_wrong_abi.so"));
-  CHECK(contains(message, "plugin ABI 999"));
+  CHECK(contains(message, "plugin ABI " + std::to_string(mbobs::kPluginAbiVersion - 1) + ","));
   CHECK(contains(message, "uses ABI " + std::to_string(mbobs::kPluginAbiVersion)));
   CHECK(contains(message, "rebuild"));
   CHECK(findPlugin(registry.plugins(), PluginKind::model, "wrong-abi-model") == nullptr);
@@ -248,6 +248,12 @@ TEST_CASE("a model plugin whose methods throw is reported with its name", "[plug
   const auto jacobian = messageOf<PluginError>([&] { model->constraintJacobian(q, phiq); });
   CHECK(contains(jacobian, "plugin 'throwing-methods-model': in Model::constraintJacobian"));
   CHECK(contains(jacobian, "not a std::exception"));
+
+  // The input hooks (ABI 3) are forwarded and guarded too.
+  CHECK(model->inputNames() == std::vector<std::string>{"torque_Nm"});
+  Eigen::VectorXd u(1);
+  CHECK(messageOf<PluginError>([&] { model->inputs(0.5, u); }) ==
+        "plugin 'throwing-methods-model': in Model::inputs: no input at t = 0.5");
 
   // Non-virtual helpers go through the guarded methods.
   CHECK_THROWS_AS(model->kineticEnergy(q, Eigen::VectorXd::Zero(3)), PluginError);

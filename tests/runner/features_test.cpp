@@ -1,7 +1,10 @@
 // Runner features for studies that are not simulated linkages only: ${experiment_dir}, truth
 // parameters (the real system differs from the observer's model), model outputs and their
 // RMSE, the horizontal position RMSE, per-sensor χ² gates, and recorded logs (record-log, replay
-// bit for bit, every refusal of a bad log). On the four-bar and the pendulum chain.
+// bit for bit, every refusal of a bad log, the model's inputs). On the four-bar and the pendulum
+// chain, and the shipped vehicle log.
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -64,6 +67,30 @@ json accuracy(const json& results) {
 }
 
 std::string fixtures() { return std::string("--plugins ") + MBOBS_RUNNER_FIXTURE_DIR; }
+
+// Every number of `a` and `b` agrees within `relative` of the larger (integers exactly), every
+// other value is equal, at the same places.
+void checkClose(const json& a, const json& b, double relative, const std::string& path = "") {
+  INFO(path);
+  if (a.is_number_float() || b.is_number_float()) {
+    REQUIRE(a.is_number());
+    REQUIRE(b.is_number());
+    const double x = a.get<double>(), y = b.get<double>();
+    CHECK(std::abs(x - y) <= relative * std::max(std::abs(x), std::abs(y)));
+  } else if (a.is_structured()) {
+    REQUIRE(b.type() == a.type());
+    REQUIRE(b.size() == a.size());
+    if (a.is_array())
+      for (std::size_t i = 0; i < a.size(); ++i) checkClose(a[i], b[i], relative, path + "/" + std::to_string(i));
+    else
+      for (auto it = a.begin(); it != a.end(); ++it) {
+        REQUIRE(b.contains(it.key()));
+        checkClose(it.value(), b[it.key()], relative, path + "/" + it.key());
+      }
+  } else {
+    CHECK(a == b);
+  }
+}
 
 }  // namespace
 
@@ -414,6 +441,37 @@ TEST_CASE("record-log then replay gives the simulated study's results bit for bi
   }
 }
 
+TEST_CASE("record-log writes the model's inputs after the time, at every row", "[runner][features][log]") {
+  Sandbox box;
+  json study = smallStudy();
+  study["repetitions"] = 1;
+  study["model"] = {{"plugin", "outputs-fourbar"}, {"parameters", {{"input_names", {"torque_Nm", "valve_rad"}}}}};
+  box.write("inputs.json", study);
+  const auto r = box.run(fixtures() + " record-log inputs.json --out log.csv");
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  const auto rows = lines(readFile(box.work / "log.csv"));
+  REQUIRE(rows.size() > 3);
+  CHECK(rows[0].rfind("t_s,torque_Nm,valve_rad,", 0) == 0);
+  CHECK(contains(rows[0], ",true/theta"));
+  // Input i at t is (i + 1)·t in the fixture: the cells read back exactly.
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    INFO(rows[i]);
+    std::stringstream row(rows[i]);
+    std::string t, torque, valve;
+    std::getline(row, t, ',');
+    std::getline(row, torque, ',');
+    std::getline(row, valve, ',');
+    CHECK(std::stod(torque) == std::stod(t));
+    CHECK(std::stod(valve) == 2.0 * std::stod(t));
+  }
+  // A model input named like another column of the log is refused.
+  study["model"]["parameters"]["input_names"] = {"t_s"};
+  box.write("clash.json", study);
+  checkOneLineError(box.run(fixtures() + " record-log clash.json --out clash.csv"),
+                    {"model 'fourbar'", "input name \"t_s\" cannot be a log column", "no other column"});
+}
+
 TEST_CASE("record-log refuses what it cannot write", "[runner][features][log]") {
   Sandbox box;
   json study = multirateStudy();
@@ -522,7 +580,7 @@ TEST_CASE("the shipped log replays to the simulated study it was recorded from",
   CHECK(accuracy(readJson(box.work / "sim/results.json")) == accuracy(readJson(box.work / "replay/results.json")));
 }
 
-TEST_CASE("the shipped vehicle log replays to the simulated vehicle study it was recorded from",
+TEST_CASE("the shipped vehicle log, inputs included, replays to the simulated vehicle study it was recorded from",
           "[runner][features][log][vehicle]") {
   // 2 s of the car-park loop, wheel Hall sensors and GPS, errorEKF; the truth of every coordinate
   // is in the log, so the model outputs are scored too.
@@ -536,9 +594,21 @@ TEST_CASE("the shipped vehicle log replays to the simulated vehicle study it was
   REQUIRE(replay.exitCode == 0);
   const auto a = readJson(box.work / "sim/results.json");
   const auto b = readJson(box.work / "replay/results.json");
-  CHECK(accuracy(a) == accuracy(b));
+  // The replay's vehicle takes its inputs from the log (its maneuver names it): the inputs at
+  // every step, exactly the maneuver's values there. Not bit for bit: between two rows the
+  // steering rate is the log's slope, and at a step on a row of the 20 ms maneuver (every 5th)
+  // the simulated study may take the slope of the other side of that row (the tie is broken by
+  // the last bit of t). Measured: 1.2e-11 relative on the position RMSE, at most 8.5e-5 on any
+  // figure (the uncorrected model's yaw rate).
+  const json replayConfig = readJson(configs + "/vehicle-replay.json");
+  CHECK(replayConfig["model"]["parameters"]["maneuver"] == replayConfig["log"]["file"]);
+  CHECK(lines(readFile(configs + "/logs/vehicle-carpark-2s.csv")).at(0).rfind(
+            "t_s,steering_rad,drive_torque_Nm,brake_pressure_Pa,wheel_encoder:", 0) == 0);
+  checkClose(accuracy(a), accuracy(b), 1e-3);
+  const double position = a["runs"][0]["rmse"]["position"].get<double>();
+  CHECK(std::abs(b["runs"][0]["rmse"]["position"].get<double>() - position) < 1e-9 * position);
   REQUIRE(a["runs"][0].contains("outputs_rmse"));
-  CHECK(a["runs"][0]["outputs_rmse"] == b["runs"][0]["outputs_rmse"]);
+  checkClose(a["runs"][0]["outputs_rmse"], b["runs"][0]["outputs_rmse"], 1e-3);
   // The observer follows the GPS: far closer to the truth than the uncorrected model.
   CHECK(a["runs"][0]["rmse"]["position"].get<double>() < a["runs"][0]["uncorrected_rmse"]["position"].get<double>() / 2);
 }

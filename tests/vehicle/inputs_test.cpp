@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -90,6 +91,69 @@ TEST_CASE("maneuver: the columns may come in any order, with others beside them"
   // Only the four columns are read: a bad cell elsewhere is not an error, one of them is.
   CHECK(contains(error("t_s,x,steering_rad,drive_torque_Nm,brake_pressure_Pa\n0,?,0,zero,0\n"),
                  "m.csv:2: column drive_torque_Nm: expected a finite number, got \"zero\""));
+}
+
+TEST_CASE("vehicle: its inputs are the maneuver's, and a log of them every step reads back as a maneuver",
+          "[vehicle][maneuver][log]") {
+  const std::string maneuver = kHeader + "0,0.02,200,0\n0.02,0.05,240,0\n0.05,-0.01,0,3e5\n0.1,0,0,0\n";
+  const std::filesystem::path file = vt::writeTemporary("inputs.csv", maneuver);
+  // Through the plugin (guarded), with a torque bias: the inputs are the maneuver as given.
+  auto& registry = mbobs::PluginRegistry::instance();
+  auto model = registry.createModel("vehicle", {{"maneuver", file.string()}, {"drive_torque_bias_Nm", 5.0}});
+  REQUIRE(model->inputNames() == std::vector<std::string>{"steering_rad", "drive_torque_Nm", "brake_pressure_Pa"});
+  const Maneuver m = Maneuver::fromText(maneuver, "inputs.csv");
+  Eigen::VectorXd u(3);
+  for (const double t : {0.0, 0.01, 0.02, 0.035, 0.2}) {
+    model->inputs(t, u);
+    CHECK(u[0] == m.at(t).steering);
+    CHECK(u[1] == m.at(t).driveTorque);  // no bias
+    CHECK(u[2] == m.at(t).brakePressure);
+  }
+  Eigen::VectorXd wrong(2);
+  CHECK(contains(errorOf([&] { model->inputs(0.0, wrong); }), "model 'vehicle' has 3 inputs, asked for 2"));
+  // A log as record-log writes it: the inputs at every step of dt = 4 ms, 17 digits, among
+  // sensor columns that are mostly empty (a GPS every 5th step) and truth columns.
+  const double dt = 0.004;
+  std::string log = "t_s,steering_rad,drive_torque_Nm,brake_pressure_Pa,wheel_encoder:wheel_angle_fl/0,gps:chassis/0,true/x\n";
+  char cell[40];
+  auto put = [&](double x) {
+    std::snprintf(cell, sizeof cell, "%.17g", x);
+    log += cell;
+  };
+  for (int k = 0; k <= 25; ++k) {
+    const double t = k * dt;
+    model->inputs(t, u);
+    put(t);
+    for (const double x : u) {
+      log += ',';
+      put(x);
+    }
+    log += ",0.25,";
+    if (k % 5 == 0) put(1.5);
+    log += ",3\n";
+  }
+  const Maneuver replayed = Maneuver::fromText(log, "log.csv");
+  CHECK(replayed.size() == 26);
+  for (int k = 0; k <= 25; ++k) {
+    const double t = k * dt;
+    INFO("t = " << t);
+    CHECK(replayed.at(t).steering == m.at(t).steering);  // exactly, on every row
+    CHECK(replayed.at(t).driveTorque == m.at(t).driveTorque);
+    CHECK(replayed.at(t).brakePressure == m.at(t).brakePressure);
+    // The log's slope over [t, t + dt] is the maneuver's to round-off where no row of the
+    // maneuver (a kink: 0.02 on the grid, 0.05 between two steps) starts inside that step.
+    const bool kink = (0.02 >= t - 1e-9 && 0.02 < t + dt - 1e-9) || (0.05 >= t - 1e-9 && 0.05 < t + dt - 1e-9);
+    if (!kink) CHECK(replayed.at(t).steeringRate == Approx(m.at(t).steeringRate).margin(1e-9));
+  }
+  // The log as the model's maneuver file.
+  const std::filesystem::path logFile = vt::writeTemporary("inputs-log.csv", log);
+  const VehicleModel fromLog = vt::makeModel({{"maneuver", logFile.string()}});
+  CHECK(fromLog.maneuver().at(0.048).driveTorque == m.at(0.048).driveTorque);
+  // A log without the input columns cannot be the maneuver.
+  const std::filesystem::path bare = vt::writeTemporary("bare-log.csv", "t_s,gps:chassis/0\n0,\n0.004,1.5\n");
+  CHECK(contains(errorOf([&] { vt::makeModel({{"maneuver", bare.string()}}); }),
+                 "bare-log.csv:1: expected a header with the columns t_s,steering_rad,drive_torque_Nm,brake_pressure_Pa "
+                 "(any order, other columns allowed); missing 'steering_rad', 'drive_torque_Nm', 'brake_pressure_Pa'"));
 }
 
 TEST_CASE("maneuver: strict reading names the file and line", "[vehicle][maneuver]") {

@@ -122,6 +122,14 @@ public:
   /// b(t), ḃ(t), b̈(t) (m each; units of the driven constraints and their rates).
   virtual void drivingTerms(double t, VectorRef b, VectorRef bDot, VectorRef bDdot) const;
 
+  /// The measured inputs of a run (a vehicle's steering angle, drive torque and brake pressure),
+  /// as `mbobs record-log` writes them into a log: one name per input, the SI unit as a suffix,
+  /// the names the model reads them back by ("steering_rad", "drive_torque_Nm"). Default: none.
+  virtual std::vector<std::string> inputNames() const { return {}; }
+  /// The values of inputNames() at time t (s) (size inputNames().size()): the inputs as given,
+  /// before any error the model applies to them (a torque-sensor bias of a "true" vehicle).
+  virtual void inputs(double t, VectorRef values) const;
+
   /// Generalized forces Q(q, q̇, t) (n), gravity, springs, dampers and applied torques.
   virtual void forces(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef Q) const = 0;
   /// K = −∂Q/∂q and C = −∂Q/∂q̇ (n×n each).

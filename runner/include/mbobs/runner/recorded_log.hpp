@@ -1,6 +1,7 @@
 #pragma once
-/// Recorded logs (docs/vehicle-log-format.md): a CSV with a time column "t_s", optional input
-/// columns (read by the model, not by the runner), one column per sensor channel ("<label>/<k>"
+/// Recorded logs (docs/vehicle-log-format.md): a CSV with a time column "t_s", the model's input
+/// columns (Model::inputNames(); read back by the model, e.g. the vehicle's maneuver naming the
+/// log, not by the runner), one column per sensor channel ("<label>/<k>"
 /// or the entry's "log_columns"; an empty cell = no reading at that instant) and optionally the
 /// truth of every coordinate ("true/<name>", "true/<name>/rate", "true/<name>/accel").
 ///
@@ -43,8 +44,9 @@ struct ReplayLog {
 /// truth is needed.
 ReplayLog readReplayLog(const StudyFactory& factory, const Model& truthModel, const Model& filterModel);
 
-/// The CSV log of sensor set `set` at repetition `repetition`: the simulated truth of the true
-/// model and the readings synthesized by the truth-side sensors with that repetition's seed.
+/// The CSV log of sensor set `set` at repetition `repetition`: the true model's inputs at every
+/// row (Model::inputs), the readings synthesized by the truth-side sensors with that repetition's
+/// seed and the simulated truth. InputError if an input name cannot be a column of its own.
 std::string recordLogCsv(const StudyFactory& factory, int set, int repetition);
 
 }  // namespace mbobs::runner
