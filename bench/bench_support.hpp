@@ -8,6 +8,7 @@
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,9 @@ constexpr std::size_t kSteps = 400;   // 2 s of motion, then the case starts ove
 struct SensorSpec {
   std::string plugin;  // "gyroscope" | "encoder" (linked in) or any sensor plugin ("gps", ...)
   nlohmann::json parameters;
+  /// The filter's σ over the device's, as an experiment's "std_scale": one number, or one per
+  /// channel; null: 1.
+  nlohmann::json stdScale = nullptr;
 };
 
 struct ModelSpec {
@@ -107,17 +111,20 @@ inline std::unique_ptr<mbobs::Sensor> makeSensor(const SensorSpec& s, const mbob
   return mbobs::PluginRegistry::instance().createSensor(s.plugin, model, s.parameters);
 }
 
-// The 14-DOF vehicle (a plugin: models/vehicle) as configs/vehicle-parking-lot.json drives it:
-// its model parameters (the car-park loop over the surveyed terrain), Δt = 4 ms, the seed
-// paper's wheel Hall sensors at every step and GPS at 50 Hz, and the filters' parameters of
-// that experiment, all read from the file (so the case follows the default experiment).
-// errorEKF-projected takes errorEKF's with "correction": "projected" and no heading_velocity
-// (which the projected correction does not support). Its truth is integrated by ALI3-P: matrix
-// R with the trapezoidal rule does not converge on this model. The bench's own model errors
-// (gravity, initial position) stand in for the experiment's truth_parameters.
-inline ModelSpec vehicle() {
+// The 14-DOF vehicle (a plugin: models/vehicle) as configs/vehicle-parking-lot.json drives it,
+// all read from that file so the cases follow the default experiment: its model parameters (the
+// car-park loop over the surveyed terrain), Δt = 4 ms, the sensor set `sensorSet` with its
+// std_scale ("hall+gps": wheel Hall sensors at every step and GPS at 50 Hz; "imu+hall+gps": the
+// IMU at the chassis as well) and its filters' parameters. errorEKF-projected takes errorEKF's
+// with "correction": "projected" and no heading_velocity (which the projected correction does
+// not support). The truth is integrated by ALI3-P (matrix R with the trapezoidal rule does not
+// converge on this model); the bench's own model errors (gravity, initial position) stand in
+// for the experiment's truth_parameters.
+inline ModelSpec vehicle(const std::string& name, const std::string& sensorSet) {
   const std::string dir = std::string(MBOBS_SOURCE_DIR) + "/configs";
-  std::ifstream file(dir + "/vehicle-parking-lot.json");
+  const std::string path = dir + "/vehicle-parking-lot.json";
+  std::ifstream file(path);
+  if (!file) throw std::runtime_error(path + ": cannot open");
   const auto experiment = nlohmann::json::parse(file);
   auto modelParameters = experiment.at("model").at("parameters");
   // The experiment's paths are relative to its folder.
@@ -132,12 +139,16 @@ inline ModelSpec vehicle() {
   };
   resolve(modelParameters);
   std::vector<SensorSpec> sensors;
-  for (const auto& s : experiment.at("sensor_sets").at(0).at("sensors")) {
-    auto parameters = s;
-    parameters.erase("plugin");
-    sensors.push_back({s.at("plugin").get<std::string>(), parameters});
+  for (const auto& set : experiment.at("sensor_sets")) {
+    if (set.at("name") != sensorSet) continue;
+    for (const auto& entry : set.at("sensors")) {
+      auto parameters = entry;
+      for (const char* own : {"plugin", "std_scale", "label", "note"}) parameters.erase(own);
+      sensors.push_back({entry.at("plugin").get<std::string>(), parameters, entry.value("std_scale", nlohmann::json())});
+    }
   }
-  ModelSpec spec{"vehicle", "vehicle", 0,
+  if (sensors.empty()) throw std::runtime_error(path + ": no sensor set \"" + sensorSet + "\"");
+  ModelSpec spec{name, "vehicle", 0,
                  [modelParameters] { return mbobs::PluginRegistry::instance().createModel("vehicle", modelParameters); },
                  sensors};
   spec.truthFormulation = "ali3p";
@@ -202,7 +213,10 @@ inline std::vector<ModelSpec> benchmarkModels() {
     mbobs::PluginRegistry::instance().discover();
     bool found = false;
     for (const auto& p : mbobs::PluginRegistry::instance().plugins()) found = found || p.name == "vehicle";
-    if (found) out.push_back(vehicle());
+    if (found) {
+      out.push_back(vehicle("vehicle", "hall+gps"));
+      out.push_back(vehicle("vehicle-imu", "imu+hall+gps"));
+    }
   } catch (const std::exception&) {
   }
   return out;
@@ -228,9 +242,15 @@ struct Scenario {
     mbobs::ModelErrors errors;
     errors.kinds = {mbobs::ModelErrors::Kind::gravity, mbobs::ModelErrors::Kind::initialPosition};
     filterModel = truth->withErrors(errors);
+    std::vector<double> scale;  // the filter's σ over the device's, per channel
     for (const auto& s : spec.sensors) {
       truthSensors.add(makeSensor(s, *truth));
       filterSensors.add(makeSensor(s, *filterModel));
+      const auto channels = static_cast<std::size_t>(filterSensors.dimension()) - scale.size();
+      for (std::size_t k = 0; k < channels; ++k)
+        scale.push_back(s.stdScale.is_null()     ? 1.0
+                        : s.stdScale.is_number() ? s.stdScale.get<double>()
+                                                 : s.stdScale.at(k).get<double>());
     }
     dt = spec.dt;
     penalty = parametersOn(spec, "errorEKF", nlohmann::json::object()).value("penalty", penalty);
@@ -243,8 +263,8 @@ struct Scenario {
     truthInitial.qpp = row.qpp.row(0).transpose();
     truthInitial.t = row.t.front();
     setup = mbobs::makeFilterSetup(*filterModel, filterSensors,
-                                   Eigen::VectorXd::Ones(filterSensors.dimension()), dt,
-                                   nlohmann::json::object());
+                                   Eigen::Map<const Eigen::VectorXd>(scale.data(), static_cast<Eigen::Index>(scale.size())),
+                                   dt, nlohmann::json::object());
   }
 };
 
