@@ -75,39 +75,16 @@ NumberStatus parseNumber(std::string_view cell, double& value) {
   return NumberStatus::ok;
 }
 
-/// Lines of a file or of a text, each at most `maxLineBytes` long (the line end excluded).
-class LineSource {
+class TextLines final : public CsvLines {
 public:
-  explicit LineSource(std::string file, std::size_t maxLineBytes)
-      : file_(std::move(file)), maxLineBytes_(maxLineBytes) {}
-  virtual ~LineSource() = default;
-  LineSource(const LineSource&) = delete;
-  LineSource& operator=(const LineSource&) = delete;
-  /// The next line without its '\n' (a '\r' before it is kept: the reader strips it), or false
-  /// at the end. A last line without '\n' counts; the empty rest after a final '\n' does not.
-  virtual bool next(std::string_view& line) = 0;
-  std::size_t lineNumber() const { return lineNumber_; }
-
-protected:
-  [[noreturn]] void tooLong() const {
-    throw InputError(file_ + ":" + toString(lineNumber_ + 1) + ": expected a line of at most " +
-                     toString(maxLineBytes_) + " bytes, got a longer one (is this a CSV table?)");
-  }
-  std::string file_;
-  std::size_t maxLineBytes_;
-  std::size_t lineNumber_ = 0;
-};
-
-class TextLines final : public LineSource {
-public:
-  TextLines(std::string_view text, std::string file, std::size_t maxLineBytes)
-      : LineSource(std::move(file), maxLineBytes), text_(text) {}
+  TextLines(std::string_view text, std::string file, const CsvLimits& limits)
+      : CsvLines(std::move(file), limits), text_(text) {}
   bool next(std::string_view& line) override {
     if (position_ >= text_.size()) return false;
     const std::size_t end = text_.find('\n', position_);
     const std::size_t stop = end == std::string_view::npos ? text_.size() : end;
-    if (stop - position_ > maxLineBytes_ + 1 ||
-        (stop - position_ == maxLineBytes_ + 1 && text_[stop - 1] != '\r'))
+    const std::size_t maxLineBytes = limits_.maxLineBytes;
+    if (stop - position_ > maxLineBytes + 1 || (stop - position_ == maxLineBytes + 1 && text_[stop - 1] != '\r'))
       tooLong();
     line = text_.substr(position_, stop - position_);
     position_ = end == std::string_view::npos ? text_.size() : end + 1;
@@ -120,12 +97,13 @@ private:
   std::size_t position_ = 0;
 };
 
-class FileLines final : public LineSource {
+class FileLines final : public CsvLines {
 public:
-  FileLines(std::FILE* stream, std::string file, std::size_t maxLineBytes)
-      : LineSource(std::move(file), maxLineBytes), stream_(stream), buffer_(1 << 16) {}
+  FileLines(std::FILE* stream, std::string file, const CsvLimits& limits)
+      : CsvLines(std::move(file), limits), stream_(stream), buffer_(1 << 16) {}
   ~FileLines() override { std::fclose(stream_); }
   bool next(std::string_view& line) override {
+    const std::size_t maxLineBytes = limits_.maxLineBytes;
     line_.clear();
     bool any = false;
     for (;;) {
@@ -143,7 +121,7 @@ public:
       const char* start = buffer_.data() + position_;
       const auto* newline = static_cast<const char*>(std::memchr(start, '\n', filled_ - position_));
       const std::size_t count = newline == nullptr ? filled_ - position_ : static_cast<std::size_t>(newline - start);
-      if (line_.size() + count > maxLineBytes_ + 1) tooLong();  // +1: a '\r' before the '\n'
+      if (line_.size() + count > maxLineBytes + 1) tooLong();  // +1: a '\r' before the '\n'
       line_.append(start, count);
       position_ += count;
       if (newline != nullptr) {
@@ -151,7 +129,7 @@ public:
         break;
       }
     }
-    if (line_.size() == maxLineBytes_ + 1 && line_.back() != '\r') tooLong();
+    if (line_.size() == maxLineBytes + 1 && line_.back() != '\r') tooLong();
     ++lineNumber_;
     line = line_;
     return true;
@@ -176,7 +154,7 @@ struct ColumnRule {
 /// Fills a CsvTable from lines (a friend of CsvTable).
 class CsvTableReader {
 public:
-  CsvTableReader(LineSource& lines, const std::string& file, const CsvSchema& schema)
+  CsvTableReader(CsvLines& lines, const std::string& file, const CsvSchema& schema)
       : lines_(lines), file_(file), schema_(schema) {}
 
   CsvTable read() {
@@ -244,9 +222,7 @@ private:
   }
 
   void readHeader(std::string_view line) {
-    const std::size_t count = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
-    if (count > schema_.limits.maxColumns)
-      failLine(1, "expected at most " + toString(schema_.limits.maxColumns) + " columns, got " + toString(count));
+    lines_.checkColumns(line);
     const std::vector<std::string_view> cells = split(line);
 
     // A first line of numbers: the header is missing (a table written without one).
@@ -330,7 +306,6 @@ private:
 
   void readRows() {
     const std::size_t columns = table_.names_.size();
-    const CsvLimits& limits = schema_.limits;
     std::size_t pendingEmpty = 0;  // the first empty line after the last row, if any
     std::string_view line;
     while (lines_.next(line)) {
@@ -344,12 +319,7 @@ private:
         failLine(pendingEmpty, "expected a row of " + toString(columns) +
                                    " cells, got an empty line (empty lines are allowed only at the end of the file)");
       if (table_.times_.size() == 0) table_.firstDataLine_ = lineNumber;
-      const std::size_t rows = table_.times_.size();
-      if (rows >= limits.maxRows)
-        failLine(lineNumber, "expected at most " + toString(limits.maxRows) + " rows (the limit of a table), got more");
-      if ((rows + 1) > limits.maxCells / columns)
-        failLine(lineNumber, "expected at most " + toString(limits.maxCells) +
-                                 " cells (the limit of a table), got more at row " + toString(rows + 1));
+      lines_.checkRow(table_.times_.size(), columns);
       const std::size_t count = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
       if (count != columns)
         failLine(lineNumber, "expected " + toString(columns) + " cells (one per column of the header), got " +
@@ -406,7 +376,7 @@ private:
     table_.times_.push_back(table_.values_[table_.timeColumn_].back());
   }
 
-  LineSource& lines_;
+  CsvLines& lines_;
   const std::string& file_;
   const CsvSchema& schema_;
   CsvTable table_;
@@ -415,7 +385,7 @@ private:
 
 namespace {
 
-CsvTable readGuarded(LineSource& lines, const std::string& file, const CsvSchema& schema) {
+CsvTable readGuarded(CsvLines& lines, const std::string& file, const CsvSchema& schema) {
   try {
     if (schema.limits.maxColumns == 0 || schema.limits.maxRows == 0 || schema.limits.maxCells == 0)
       throw InputError(file + ": CSV limits must be positive");
@@ -485,24 +455,57 @@ std::optional<std::size_t> CsvTable::rowAtOrBefore(double t) const {
   return static_cast<std::size_t>(it - times_.begin()) - 1;
 }
 
-CsvTable readCsvTable(const std::filesystem::path& file, const CsvSchema& schema) {
+CsvLines::CsvLines(std::string file, const CsvLimits& limits) : file_(std::move(file)), limits_(limits) {}
+CsvLines::~CsvLines() = default;
+
+void CsvLines::tooLong() const {
+  throw InputError(file_ + ":" + toString(lineNumber_ + 1) + ": expected a line of at most " +
+                   toString(limits_.maxLineBytes) + " bytes, got a longer one (is this a CSV table?)");
+}
+
+void CsvLines::checkColumns(std::string_view header) const {
+  const std::size_t count = static_cast<std::size_t>(std::count(header.begin(), header.end(), ',')) + 1;
+  if (count > limits_.maxColumns)
+    throw InputError(file_ + ":" + toString(lineNumber_) + ": expected at most " + toString(limits_.maxColumns) +
+                     " columns, got " + toString(count));
+}
+
+void CsvLines::checkRow(std::size_t rows, std::size_t columns) const {
+  const std::string at = file_ + ":" + toString(lineNumber_) + ": ";
+  if (rows >= limits_.maxRows)
+    throw InputError(at + "expected at most " + toString(limits_.maxRows) + " rows (the limit of a table), got more");
+  if (columns > 0 && rows + 1 > limits_.maxCells / columns)
+    throw InputError(at + "expected at most " + toString(limits_.maxCells) +
+                     " cells (the limit of a table), got more at row " + toString(rows + 1));
+}
+
+std::unique_ptr<CsvLines> CsvLines::open(const std::filesystem::path& file, const CsvLimits& limits,
+                                         const std::string& cannotOpen) {
   const std::string name = file.string();
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec)) throw InputError(name + ": cannot read: it is a folder, not a file");
   std::FILE* stream = std::fopen(name.c_str(), "rb");
-  if (stream == nullptr) throw InputError(name + ": cannot read: " + std::strerror(errno));
-  std::unique_ptr<FileLines> lines;
+  if (stream == nullptr)
+    throw InputError(name + ": " + (cannotOpen.empty() ? "cannot read: " + std::string(std::strerror(errno)) : cannotOpen));
   try {
-    lines = std::make_unique<FileLines>(stream, name, schema.limits.maxLineBytes);
+    return std::make_unique<FileLines>(stream, name, limits);
   } catch (...) {
     std::fclose(stream);
     throw InputError(name + ": out of memory while opening the file");
   }
-  return readGuarded(*lines, name, schema);
+}
+
+std::unique_ptr<CsvLines> CsvLines::text(std::string_view text, std::string file, const CsvLimits& limits) {
+  return std::make_unique<TextLines>(text, std::move(file), limits);
+}
+
+CsvTable readCsvTable(const std::filesystem::path& file, const CsvSchema& schema) {
+  const std::unique_ptr<CsvLines> lines = CsvLines::open(file, schema.limits);
+  return readGuarded(*lines, file.string(), schema);
 }
 
 CsvTable parseCsvTable(std::string_view text, const std::string& file, const CsvSchema& schema) {
-  TextLines lines(text, file, schema.limits.maxLineBytes);
+  TextLines lines(text, file, schema.limits);
   return readGuarded(lines, file, schema);
 }
 

@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
+#include <memory>
+#include <new>
 #include <sstream>
 #include <system_error>
 
@@ -56,28 +57,37 @@ std::string shortest(double x) {
 
 }  // namespace
 
-Maneuver Maneuver::fromFile(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string() + ": cannot open the maneuver file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return fromText(text.str(), file.string());
+Maneuver Maneuver::fromFile(const std::filesystem::path& file, const CsvLimits& limits) {
+  const std::unique_ptr<CsvLines> lines = CsvLines::open(file, limits, "cannot open the maneuver file");
+  return fromLines(*lines);
 }
 
-Maneuver Maneuver::fromText(const std::string& text, const std::string& name) {
+Maneuver Maneuver::fromText(const std::string& text, const std::string& name, const CsvLimits& limits) {
+  const std::unique_ptr<CsvLines> lines = CsvLines::text(text, name, limits);
+  return fromLines(*lines);
+}
+
+Maneuver Maneuver::fromLines(CsvLines& lines) {
+  try {
+    return readLines(lines);
+  } catch (const std::bad_alloc&) {
+    throw InputError(lines.file() + ": out of memory while reading the maneuver (lower the size of the file)");
+  }
+}
+
+Maneuver Maneuver::readLines(CsvLines& lines) {
+  const std::string& name = lines.file();
   Maneuver m;
   m.source_ = name;
-  std::istringstream in(text);
-  std::string line;
-  int number = 0;
   bool header = false;
   std::size_t width = 0;   // cells per row: the header's
   std::size_t column[4];   // the cell index of each of kColumns
-  int blankFrom = 0;  // first line of a run of blank lines (0: none pending)
-  int lastRowLine = 0;  // line of the last row read, for messages
-  while (std::getline(in, line)) {
-    ++number;
-    const std::string content = trimmed(line);
+  std::size_t blankFrom = 0;  // first line of a run of blank lines (0: none pending)
+  std::size_t lastRowLine = 0;  // line of the last row read, for messages
+  std::string_view line;
+  while (lines.next(line)) {
+    const std::size_t number = lines.lineNumber();
+    const std::string content = trimmed(std::string(line));
     const std::string where = name + ":" + std::to_string(number) + ": ";
     if (content.empty()) {
       if (blankFrom == 0) blankFrom = number;
@@ -86,6 +96,7 @@ Maneuver Maneuver::fromText(const std::string& text, const std::string& name) {
     if (blankFrom != 0)
       throw InputError(name + ":" + std::to_string(blankFrom) + ": blank line inside the table");
     if (!header) {
+      lines.checkColumns(content);
       std::vector<std::string> names = cellsOf(content);
       for (auto& n : names) n = trimmed(n);
       std::string missing;
@@ -106,6 +117,7 @@ Maneuver Maneuver::fromText(const std::string& text, const std::string& name) {
       header = true;
       continue;
     }
+    lines.checkRow(m.t_.size(), width);
     const std::vector<std::string> cells = cellsOf(content);
     if (cells.size() != width)
       throw InputError(where + "expected " + std::to_string(width) + " cells as in the header, got " +

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "mbobs/csv_table.hpp"
+
 namespace mbobs::vehicle {
 
 /// The inputs at one instant. Rates are the slopes of the linear interpolation (the right-hand
@@ -30,10 +32,11 @@ class Maneuver {
 public:
   /// No inputs: everything 0 at every time.
   Maneuver() = default;
-  /// Reads the file (throws InputError with file:line).
-  static Maneuver fromFile(const std::filesystem::path& file);
+  /// Reads the file line by line within `limits` (the CSV reader's: line length, cells of the
+  /// header, rows, rows × cells); throws InputError with file:line.
+  static Maneuver fromFile(const std::filesystem::path& file, const CsvLimits& limits = {});
   /// Parses CSV text; `name` stands for the file in messages.
-  static Maneuver fromText(const std::string& text, const std::string& name);
+  static Maneuver fromText(const std::string& text, const std::string& name, const CsvLimits& limits = {});
 
   ManeuverInputs at(double t) const;
   bool empty() const { return t_.empty(); }
@@ -43,6 +46,8 @@ public:
   const std::string& source() const { return source_; }
 
 private:
+  static Maneuver fromLines(CsvLines& lines);
+  static Maneuver readLines(CsvLines& lines);
   std::vector<double> t_, steering_, torque_, pressure_;
   std::string source_;
 };

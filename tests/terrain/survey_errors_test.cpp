@@ -88,6 +88,53 @@ TEST_CASE("every malformed survey is refused naming the file and the line", "[te
   CHECK_THAT(refusal("x_m,y_m,z_m\n" + ok, "other name.csv"), Catch::Equals(""));
 }
 
+TEST_CASE("a survey beyond the CSV reader's limits is refused at the limit", "[terrain][survey]") {
+  // Each limit with a file just within it (read) and one just beyond (refused at that line).
+  terrain_test::TempDir dir;
+  const std::string header = "x_m,y_m,z_m\n";
+  const std::string points = "0,0,0\n10,0,0\n0,10,0\n";
+  auto read = [&](const std::string& text, const mbobs::CsvLimits& limits) {
+    try {
+      return std::to_string(readSurvey(dir.write("big.csv", text), limits).points.size()) + " points";
+    } catch (const mbobs::InputError& error) {
+      return std::string(error.what());
+    }
+  };
+  const std::string big = (dir.path() / "big.csv").string();
+  mbobs::CsvLimits limits;
+  SECTION("line length") {
+    limits.maxLineBytes = 12;
+    CHECK(read(header + points + "1,1,00000.5\n", limits) == "4 points");  // 11 bytes
+    CHECK(read(header + points + "1,1,000000.5\r\n", limits) == "4 points");  // 12 bytes and CR
+    CHECK(read(header + points + "1,1,0000000.5\n", limits) ==
+          big + ":5: expected a line of at most 12 bytes, got a longer one (is this a CSV table?)");
+    // Comment lines count too: the file is bounded, not only its rows.
+    CHECK(read(header + "# " + std::string(20, '-') + "\n" + points, limits) ==
+          big + ":2: expected a line of at most 12 bytes, got a longer one (is this a CSV table?)");
+  }
+  SECTION("cells of the header") {
+    limits.maxColumns = 3;
+    CHECK(read(header + points, limits) == "3 points");
+    CHECK(read("# export\nx_m,y_m,z_m,code\n" + points, limits) == big + ":2: expected at most 3 columns, got 4");
+  }
+  SECTION("rows") {
+    limits.maxRows = 3;
+    CHECK(read(header + points, limits) == "3 points");
+    CHECK(read(header + points + "# last\n5,5,1\n", limits) ==
+          big + ":6: expected at most 3 rows (the limit of a table), got more");
+  }
+  SECTION("cells") {
+    limits.maxCells = 10;  // 3 rows of 3 cells
+    CHECK(read(header + points, limits) == "3 points");
+    CHECK(read(header + points + "5,5,1\n", limits) ==
+          big + ":5: expected at most 10 cells (the limit of a table), got more at row 4");
+  }
+  SECTION("the defaults are the CSV reader's") {
+    CHECK(read(header + points + "1,1," + std::string(65536, '0') + "\n", limits) ==
+          big + ":5: expected a line of at most 65536 bytes, got a longer one (is this a CSV table?)");
+  }
+}
+
 TEST_CASE("a missing survey file is refused naming it", "[terrain][survey]") {
   try {
     MeshTerrain::fromSurvey("/nonexistent/folder/s.csv");

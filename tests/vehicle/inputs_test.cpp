@@ -116,6 +116,44 @@ TEST_CASE("maneuver: strict reading names the file and line", "[vehicle][maneuve
   CHECK(contains(errorOf([] { Maneuver::fromFile("/nonexistent/m.csv"); }), "/nonexistent/m.csv: cannot open"));
 }
 
+TEST_CASE("maneuver: a file beyond the CSV reader's limits is refused at the limit", "[vehicle][maneuver]") {
+  // Each limit with a maneuver just within it (read) and one just beyond (refused at that line).
+  mbobs::CsvLimits limits;
+  auto read = [&limits](const std::string& text) {
+    std::string outcome;
+    const std::string error = errorOf([&] { outcome = std::to_string(Maneuver::fromText(text, "m.csv", limits).size()) + " rows"; });
+    return outcome.empty() ? error : outcome;
+  };
+  const std::string rows = "0,0,0,0\n1,0,0,0\n2,0,0,0\n";
+  SECTION("line length") {
+    limits.maxLineBytes = 60;  // the header is 50 bytes
+    CHECK(read(kHeader + rows + "3,0,0," + std::string(54, '0') + "\n") == "4 rows");
+    CHECK(read(kHeader + rows + "3,0,0," + std::string(55, '0') + "\n") ==
+          "m.csv:5: expected a line of at most 60 bytes, got a longer one (is this a CSV table?)");
+  }
+  SECTION("cells of the header") {
+    limits.maxColumns = 5;
+    CHECK(read("note," + kHeader + "x,0,0,0,0\n") == "1 rows");
+    CHECK(read("a,b," + kHeader + ",,0,0,0,0\n") == "m.csv:1: expected at most 5 columns, got 6");
+  }
+  SECTION("rows") {
+    limits.maxRows = 3;
+    CHECK(read(kHeader + rows) == "3 rows");
+    CHECK(read(kHeader + rows + "3,0,0,0\n") == "m.csv:5: expected at most 3 rows (the limit of a table), got more");
+  }
+  SECTION("cells") {
+    limits.maxCells = 12;  // 3 rows of 4 cells
+    CHECK(read(kHeader + rows) == "3 rows");
+    CHECK(read(kHeader + rows + "3,0,0,0\n") ==
+          "m.csv:5: expected at most 12 cells (the limit of a table), got more at row 4");
+  }
+  SECTION("a file, with the defaults") {
+    const std::string file = vt::writeTemporary("long-line.csv", kHeader + rows + "3,0,0," + std::string(65536, '0') + "\n");
+    CHECK(errorOf([&] { Maneuver::fromFile(file); }) ==
+          file + ":5: expected a line of at most 65536 bytes, got a longer one (is this a CSV table?)");
+  }
+}
+
 TEST_CASE("vehicle: JSON parameter errors name the key", "[vehicle][parameters]") {
   auto error = [](const nlohmann::json& j) { return errorOf([&] { vt::makeModel(j); }); };
   CHECK(contains(error({{"chassis_mass", 400}}), "unknown key 'chassis_mass'; did you mean 'chassis_mass_kg'?"));

@@ -30,6 +30,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -145,5 +146,47 @@ MBOBS_VISIBLE CsvTable parseCsvTable(std::string_view text, const std::string& f
 ///    rows up to t = 60 s"
 /// and the same for a table that starts after t0.
 MBOBS_VISIBLE void requireCoverage(const CsvTable& table, double t0, double t1, double tolerance = 0.0);
+
+/// The line reading and the size limits of the CSV reader, for the readers of other CSV-shaped
+/// files with formats of their own (terrain surveys, vehicle maneuvers): bounded by the same
+/// CsvLimits and refused with the same messages, a huge or binary file is an error after at most
+/// one line past a limit, never a memory exhaustion.
+class MBOBS_VISIBLE CsvLines {
+public:
+  /// The lines of a file, read in blocks (never whole). Refused: "FILE: cannot read: it is a
+  /// folder, not a file", or if it cannot be opened "FILE: <cannotOpen>" (default "cannot read:
+  /// <reason>").
+  static std::unique_ptr<CsvLines> open(const std::filesystem::path& file, const CsvLimits& limits,
+                                        const std::string& cannotOpen = {});
+  /// The lines of a text in memory (not copied: it must outlive the reader); `file` names it.
+  static std::unique_ptr<CsvLines> text(std::string_view text, std::string file, const CsvLimits& limits);
+  virtual ~CsvLines();
+  CsvLines(const CsvLines&) = delete;
+  CsvLines& operator=(const CsvLines&) = delete;
+
+  /// The next line without its '\n' (a '\r' before it is kept), or false at the end. A last line
+  /// without '\n' counts; the empty rest after a final '\n' does not. Valid until the next call.
+  /// Refused: "FILE:LINE: expected a line of at most N bytes, got a longer one (is this a CSV
+  /// table?)".
+  virtual bool next(std::string_view& line) = 0;
+  /// The 1-based number of the line last returned (0 before the first).
+  std::size_t lineNumber() const { return lineNumber_; }
+  const std::string& file() const { return file_; }
+  const CsvLimits& limits() const { return limits_; }
+
+  /// Refuses a header line of more than limits().maxColumns cells: "FILE:LINE: expected at
+  /// most N columns, got M" (counted by commas, before anything is split).
+  void checkColumns(std::string_view header) const;
+  /// Refuses the current line as row number rows + 1 of a table of `columns` columns beyond
+  /// limits().maxRows or limits().maxCells.
+  void checkRow(std::size_t rows, std::size_t columns) const;
+
+protected:
+  CsvLines(std::string file, const CsvLimits& limits);
+  [[noreturn]] void tooLong() const;
+  std::string file_;
+  CsvLimits limits_;
+  std::size_t lineNumber_ = 0;
+};
 
 }  // namespace mbobs

@@ -3,8 +3,8 @@
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <memory>
+#include <new>
 
 #include "mbobs/error.hpp"
 #include "mbobs/text.hpp"
@@ -50,33 +50,23 @@ std::string parseNumber(const std::string& cell, double& value) {
   return "";
 }
 
-}  // namespace
-
-Survey readSurvey(const std::filesystem::path& file) {
-  Survey survey;
-  survey.source = file.string();
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(survey.source + ": cannot open the survey file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw InputError(survey.source + ": cannot read the survey file");
-  std::string text = buffer.str();
-  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
-
+// The survey's lines from `lines` into `survey` (survey.source already set).
+void readSurveyLines(CsvLines& lines, Survey& survey) {
   const std::string& src = survey.source;
-  auto at = [&src](int line) { return src + ":" + std::to_string(line) + ": "; };
+  auto at = [&src](std::size_t line) { return src + ":" + std::to_string(line) + ": "; };
 
   std::array<int, 3> columnOf{-1, -1, -1};  // position of x_m, y_m, z_m in a row
   std::size_t cellCount = 0;
   bool haveHeader = false;
-  int lineNumber = 0;
-  std::istringstream lines(text);
-  std::string line;
-  while (std::getline(lines, line)) {
-    ++lineNumber;
+  std::string_view text;
+  while (lines.next(text)) {
+    const std::size_t lineNumber = lines.lineNumber();
+    std::string line(text);
+    if (lineNumber == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const std::string content = trim(line);
     if (content.empty() || content[0] == '#') continue;
+    if (!haveHeader) lines.checkColumns(line);
     const std::vector<std::string> cells = splitCells(line);
     if (!haveHeader) {
       haveHeader = true;
@@ -98,6 +88,7 @@ Survey readSurvey(const std::filesystem::path& file) {
                            "' in the header; expected the columns x_m,y_m,z_m");
       continue;
     }
+    lines.checkRow(survey.points.size(), cellCount);
     if (cells.size() != cellCount)
       throw InputError(at(lineNumber) + "expected " + std::to_string(cellCount) + " cells, got " +
                        std::to_string(cells.size()));
@@ -108,10 +99,23 @@ Survey readSurvey(const std::filesystem::path& file) {
       if (!refused.empty())
         throw InputError(at(lineNumber) + "column " + kColumns[k] + ": " + refused);
     }
-    survey.points.push_back({xyz[0], xyz[1], xyz[2], lineNumber});
+    survey.points.push_back({xyz[0], xyz[1], xyz[2], static_cast<int>(lineNumber)});
   }
-  survey.lastLine = lineNumber;
+  survey.lastLine = static_cast<int>(lines.lineNumber());
   if (!haveHeader) throw InputError(src + ":1: empty survey file; expected the header x_m,y_m,z_m");
+}
+
+}  // namespace
+
+Survey readSurvey(const std::filesystem::path& file, const CsvLimits& limits) {
+  Survey survey;
+  survey.source = file.string();
+  const std::unique_ptr<CsvLines> lines = CsvLines::open(file, limits, "cannot open the survey file");
+  try {
+    readSurveyLines(*lines, survey);
+  } catch (const std::bad_alloc&) {
+    throw InputError(survey.source + ": out of memory while reading the survey (lower the size of the file)");
+  }
   return survey;
 }
 

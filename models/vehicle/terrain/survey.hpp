@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "mbobs/csv_table.hpp"
+
 namespace mbobs::vehicle {
 
 /// One surveyed point and the line of the file it came from (1-based; 0 if not from a file).
@@ -25,10 +27,12 @@ struct Survey {
   int lastLine = 0;    ///< the number of lines of the file, named by errors about the whole file
 };
 
-/// Reads a survey file. Throws InputError "file:line: ..." for an unreadable file, a missing,
-/// repeated or unknown column, a row with the wrong number of cells, a cell that is not a
-/// number or is NaN/Inf. Checks of the point set (at least 3 points, no repeated (x, y), not
-/// all on one line) are made by MeshTerrain, which names the lines too.
-Survey readSurvey(const std::filesystem::path& file);
+/// Reads a survey file, line by line, within `limits` (the CSV reader's: line length, cells of
+/// the header, rows, rows × cells; docs/errors.md "Terrain surveys"). Throws InputError
+/// "file:line: ..." for an unreadable file, a missing, repeated or unknown column, a row with
+/// the wrong number of cells, a cell that is not a number or is NaN/Inf, a limit exceeded.
+/// Checks of the point set (at least 3 points, no repeated (x, y), not all on one line) are
+/// made by MeshTerrain, which names the lines too.
+Survey readSurvey(const std::filesystem::path& file, const CsvLimits& limits = {});
 
 }  // namespace mbobs::vehicle
