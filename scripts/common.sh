@@ -17,7 +17,8 @@ MBOBS_FUZZ_TARGETS=(experiment_reader csv_table sensor_spec)
 # Debian 12 packages the build needs.
 MBOBS_PACKAGES=(build-essential cmake ccache libeigen3-dev libsuitesparse-dev libboost-dev
   libboost-filesystem-dev nlohmann-json3-dev catch2 libbenchmark-dev libcli11-dev gnuplot-nox)
-# And for the fuzzers (libFuzzer comes with clang's runtime libraries).
+# And for the sanitizer suite and the fuzzers: clang, whose runtime libraries hold ASan, UBSan
+# and libFuzzer.
 MBOBS_FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
 MBOBS_PACKAGES+=(libqhull-dev)  # the vehicle terrain: Delaunay triangulation of surveys (Qhull)
 
@@ -54,15 +55,30 @@ mbobs_build() {
   cmake --build "$MBOBS_BUILD" -j"$(nproc)"
 }
 
+# The clang++ that builds the sanitizer suite and the fuzzers (clang-14 on Debian 12); none: says
+# what to install and exits 2.
+mbobs_clang() {
+  local compiler
+  compiler=$(command -v clang++-14 || command -v clang++ || true)
+  if [ -z "$compiler" ]; then
+    echo "mbobs: the sanitizer suite and the fuzzers need clang++ (Debian: apt-get install ${MBOBS_FUZZ_PACKAGES[*]})" >&2
+    exit 2
+  fi
+  printf '%s\n' "$compiler"
+}
+
 # Configures and builds the whole suite with AddressSanitizer and UndefinedBehaviorSanitizer
-# (MBOBS_SANITIZE) into $MBOBS_ASAN_BUILD: Debug (assertions on) at -O1, which keeps the
-# sanitized tests fast enough, with line tables only (-g1: file and line in every report, a
-# quarter less compile time than -g); no benchmarks. Plugins are built with the same flags, so
-# what the tests load with dlopen is instrumented too.
+# (MBOBS_SANITIZE) into $MBOBS_ASAN_BUILD with clang (it compiles these files in about half of
+# gcc's time): Debug (assertions on) at -O1, which keeps the sanitized tests fast enough (the
+# test sources themselves at -O0, tests/CMakeLists.txt), with line tables only (-g1: file and
+# line in every report, a quarter less compile time than -g); no benchmarks. Plugins are built with the same flags, so what the tests load with dlopen is
+# instrumented too.
 mbobs_build_sanitized() {
-  mbobs_log "building with sanitizers into $MBOBS_ASAN_BUILD"
-  cmake -S "$MBOBS_ROOT" -B "$MBOBS_ASAN_BUILD" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
-    -DMBOBS_SANITIZE=ON -DMBOBS_BUILD_BENCHMARKS=OFF >/dev/null
+  local compiler
+  compiler=$(mbobs_clang)
+  mbobs_log "building with sanitizers ($compiler) into $MBOBS_ASAN_BUILD"
+  cmake -S "$MBOBS_ROOT" -B "$MBOBS_ASAN_BUILD" -DCMAKE_CXX_COMPILER="$compiler" -DCMAKE_BUILD_TYPE=Debug \
+    -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DMBOBS_SANITIZE=ON -DMBOBS_BUILD_BENCHMARKS=OFF >/dev/null
   cmake --build "$MBOBS_ASAN_BUILD" -j"$(nproc)"
 }
 
@@ -79,11 +95,7 @@ mbobs_sanitizer_environment() {
 # the reader sources they exercise (tests/fuzz/link.cmake) are built, not all of core and runner.
 mbobs_build_fuzzers() {
   local compiler
-  compiler=$(command -v clang++-14 || command -v clang++ || true)
-  if [ -z "$compiler" ]; then
-    echo "mbobs: the fuzzers need clang++ (Debian: apt-get install clang-14 libclang-rt-14-dev)" >&2
-    exit 2
-  fi
+  compiler=$(mbobs_clang)
   mbobs_log "building the fuzzers with $compiler into $MBOBS_FUZZ_BUILD"
   cmake -S "$MBOBS_ROOT" -B "$MBOBS_FUZZ_BUILD" -DCMAKE_CXX_COMPILER="$compiler" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DMBOBS_FUZZ=ON -DMBOBS_BUILD_BENCHMARKS=OFF >/dev/null
@@ -92,27 +104,48 @@ mbobs_build_fuzzers() {
   cmake --build "$MBOBS_FUZZ_BUILD" -j"$(nproc)" --target "${targets[@]}"
 }
 
-# Runs every fuzzer for $1 seconds from its seed corpus (tests/fuzz/corpus/<target>/, plus the
+# Runs one fuzzer, $1, for $2 seconds from its seed corpus (tests/fuzz/corpus/<target>/, plus the
 # regressions), new inputs kept in $MBOBS_FUZZ_BUILD/fuzz-work/<target>/corpus (the committed
-# corpus is only read). Prints the executions of each; fails if any finds something, naming the
-# saved input and how to make it a regression test.
+# corpus is only read); its output goes to fuzz-work/<target>/log, its exit status to
+# fuzz-work/<target>/status.
+mbobs_run_fuzzer() {
+  local target=$1 seconds=$2 work status=0
+  work="$MBOBS_FUZZ_BUILD/fuzz-work/$target"
+  local dictionary=()
+  [ -f "$MBOBS_ROOT/tests/fuzz/dict/$target.dict" ] && dictionary=(-dict="$MBOBS_ROOT/tests/fuzz/dict/$target.dict")
+  "$MBOBS_FUZZ_BUILD/bin/fuzz_$target" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
+    -max_len=8192 -print_final_stats=1 "${dictionary[@]}" -artifact_prefix="$work/artifacts/" \
+    "$work/corpus" "$MBOBS_ROOT/tests/fuzz/corpus/$target" "$MBOBS_ROOT/tests/fuzz/regressions/$target" \
+    > "$work/log" 2>&1 || status=$?
+  echo "$status" > "$work/status"
+}
+
+# Runs every fuzzer for $1 seconds, as many at once as there are cores (each fuzzer is one
+# process on one core: on 2 cores the three take 2 × $1 s instead of 3 × $1 s, each still with
+# a core for its whole time). Prints the executions of each; fails if any finds something,
+# naming the saved input and how to make it a regression test.
 mbobs_run_fuzzers() {
-  local seconds=$1 target work status executions failed=0
+  local seconds=$1 target work status executions failed=0 running=0 cores
+  cores=$(nproc)
   mbobs_sanitizer_environment
   for target in "${MBOBS_FUZZ_TARGETS[@]}"; do
     work="$MBOBS_FUZZ_BUILD/fuzz-work/$target"
-    rm -rf "$work/artifacts"
+    rm -rf "$work/artifacts" "$work/status"
     mkdir -p "$work/corpus" "$work/artifacts"
-    local dictionary=()
-    [ -f "$MBOBS_ROOT/tests/fuzz/dict/$target.dict" ] && dictionary=(-dict="$MBOBS_ROOT/tests/fuzz/dict/$target.dict")
+    if [ "$running" -ge "$cores" ]; then
+      wait -n
+      running=$((running - 1))
+    fi
     mbobs_log "fuzzing $target for $seconds s"
-    status=0
-    "$MBOBS_FUZZ_BUILD/bin/fuzz_$target" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
-      -max_len=8192 -print_final_stats=1 "${dictionary[@]}" -artifact_prefix="$work/artifacts/" \
-      "$work/corpus" "$MBOBS_ROOT/tests/fuzz/corpus/$target" "$MBOBS_ROOT/tests/fuzz/regressions/$target" \
-      > "$work/log" 2>&1 || status=$?
+    mbobs_run_fuzzer "$target" "$seconds" &
+    running=$((running + 1))
+  done
+  wait
+  for target in "${MBOBS_FUZZ_TARGETS[@]}"; do
+    work="$MBOBS_FUZZ_BUILD/fuzz-work/$target"
+    status=$(cat "$work/status" 2>/dev/null || echo "no status")
     executions=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/log" | tail -1)
-    if [ "$status" -ne 0 ] || [ -n "$(ls -A "$work/artifacts")" ]; then
+    if [ "$status" != 0 ] || [ -n "$(ls -A "$work/artifacts")" ]; then
       failed=1
       tail -n 60 "$work/log" >&2
       mbobs_log "fuzz_$target: FINDING (exit $status) after ${executions:-?} executions; input(s) saved:"

@@ -13,6 +13,7 @@
 #include "encoder.hpp"
 #include "gyroscope.hpp"
 #include "sensor_test_support.hpp"
+#include "support/address_sanitizer.hpp"
 #include "velocity.hpp"
 
 namespace {
@@ -29,7 +30,7 @@ extern "C" void* __wrap_malloc(std::size_t size) {
 // Under AddressSanitizer the replaced operator new would hand ASan's free memory it did not
 // allocate as new (alloc-dealloc-mismatch in every test of this binary): not replaced there, and
 // the allocation test is skipped.
-#if defined(__SANITIZE_ADDRESS__)
+#if MBOBS_ADDRESS_SANITIZER
 #define MBOBS_COUNT_ALLOCATIONS 0
 #else
 #define MBOBS_COUNT_ALLOCATIONS 1

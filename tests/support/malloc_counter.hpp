@@ -7,7 +7,9 @@
 #include <atomic>
 #include <cstddef>
 
-#if defined(__SANITIZE_ADDRESS__)
+#include "address_sanitizer.hpp"
+
+#if MBOBS_ADDRESS_SANITIZER
 #define MBOBS_COUNT_ALLOCATIONS 0
 #else
 #define MBOBS_COUNT_ALLOCATIONS 1
