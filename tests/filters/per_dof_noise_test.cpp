@@ -24,8 +24,12 @@ void checkInitialCovariance() {
   const auto dofs = dofNames(*protocol.filterModel);
   REQUIRE(dofs.size() == 2);
   auto setup = protocol.setup;
-  setup.parameters = {{"init_var_z", {{dofs[1], 0.25}, {"default", 0.5}}},
-                      {"init_var_zp", {{dofs[0], 2.0}}}};
+  // An explicit json temporary, not `parameters = {{...}}`: in this function template clang 14
+  // leaks the object that assignment replaces (operator='s by-value argument apparently never
+  // destroyed; LeakSanitizer in the sanitizer suite, reproduced in a 15-line program; gcc with
+  // ASan and valgrind on the Release build see no leak).
+  setup.parameters = nlohmann::json{{"init_var_z", {{dofs[1], 0.25}, {"default", 0.5}}},
+                                    {"init_var_zp", {{dofs[0], 2.0}}}};
   F filter;
   filter.initialize(setup);
   const auto& P = filter.covariance();
