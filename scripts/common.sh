@@ -70,8 +70,9 @@ mbobs_clang() {
 # Configures and builds the whole suite with AddressSanitizer and UndefinedBehaviorSanitizer
 # (MBOBS_SANITIZE) into $MBOBS_ASAN_BUILD with clang (it compiles these files in about half of
 # gcc's time): Debug (assertions on) at -O1, which keeps the sanitized tests fast enough (the
-# test sources themselves at -O0, tests/CMakeLists.txt), with line tables only (-g1: file and
-# line in every report, a quarter less compile time than -g); no benchmarks. Plugins are built with the same flags, so what the tests load with dlopen is
+# test sources too: at -O0 they compile in less than half the time, but the Eigen code inlined
+# into them made a test 8 times slower), with line tables only (-g1: file and line in every
+# report, a quarter less compile time than -g); no benchmarks. Plugins are built with the same flags, so what the tests load with dlopen is
 # instrumented too.
 mbobs_build_sanitized() {
   local compiler

@@ -9,14 +9,6 @@ if(MBOBS_SANITIZE OR MBOBS_FUZZ)
   # it was the costliest file of the sanitizer build (81 s of CPU, 50 s at -O0, gcc 12).
   target_compile_options(mbobs_test_main PRIVATE -O0)
 endif()
-# The test sources themselves are mostly set-up and checks around calls into core and the
-# plugins, which keep the build's optimization: in a sanitizer build they are compiled at -O0,
-# which halves their compile time (docs/errors.md, "Sanitizers and fuzzing").
-option(MBOBS_SANITIZE_TESTS_AT_O0 "In sanitizer builds, compile the test sources at -O0" ON)
-set(mbobs_test_sources_at_o0 OFF)
-if(MBOBS_SANITIZE AND MBOBS_SANITIZE_TESTS_AT_O0)
-  set(mbobs_test_sources_at_o0 ON)
-endif()
 
 # tests/<area>/*.cpp form one test binary per area: test_core, test_models, ...
 # An area's binary links what its CMakeLists.txt fragment says (tests/<area>/link.cmake).
@@ -30,9 +22,6 @@ foreach(area_dir ${test_areas})
     endif()
     add_executable(test_${area} ${area_sources})
     target_link_libraries(test_${area} PRIVATE mbobs_test_main mbobs_core mbobs_warnings)
-    if(mbobs_test_sources_at_o0)
-      target_compile_options(test_${area} PRIVATE -O0)
-    endif()
     target_include_directories(test_${area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     set(MBOBS_TEST_TARGET test_${area})
     include(${area_dir}/link.cmake)
