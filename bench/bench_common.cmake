@@ -11,6 +11,8 @@ foreach(lib mbobs_model_fourbar mbobs_model_fivebar mbobs_model_nbar_chain mbobs
   endif()
 endforeach()
 target_include_directories(${MBOBS_BENCH_TARGET} PRIVATE ${CMAKE_CURRENT_LIST_DIR})
+# The vehicle cases read configs/vehicle-parking-lot.json with the runner's experiment reader.
+target_link_libraries(${MBOBS_BENCH_TARGET} PRIVATE mbobs_runner)
 # The vehicle case loads its model and sensors as plugins and reads its maneuver from the sources.
 target_compile_definitions(${MBOBS_BENCH_TARGET} PRIVATE MBOBS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 foreach(plugin mbobs_vehicle mbobs_gps mbobs_wheel_encoder mbobs_imu)

@@ -5,7 +5,6 @@
 // allocation counter (malloc interposed in the program, counting only while `counting` is set).
 #include <atomic>
 #include <cstdlib>
-#include <fstream>
 #include <functional>
 #include <memory>
 #include <stdexcept>
@@ -19,6 +18,7 @@
 #include "mbobs/filter.hpp"
 #include "mbobs/model.hpp"
 #include "mbobs/registry.hpp"
+#include "mbobs/runner/experiment.hpp"
 #include "mbobs/sensor_set.hpp"
 #ifdef HAVE_MBOBS_MODEL_FOURBAR
 #include "fourbar.hpp"
@@ -77,9 +77,9 @@ constexpr std::size_t kSteps = 400;   // 2 s of motion, then the case starts ove
 struct SensorSpec {
   std::string plugin;  // "gyroscope" | "encoder" (linked in) or any sensor plugin ("gps", ...)
   nlohmann::json parameters;
-  /// The filter's σ over the device's, as an experiment's "std_scale": one number, or one per
-  /// channel; null: 1.
-  nlohmann::json stdScale = nullptr;
+  /// The filter's σ over the device's, as an experiment's "std_scale": empty = 1, one value =
+  /// every channel, else one per channel.
+  std::vector<double> stdScale = {};
 };
 
 struct ModelSpec {
@@ -121,40 +121,20 @@ inline std::unique_ptr<mbobs::Sensor> makeSensor(const SensorSpec& s, const mbob
 // converge on this model); the bench's own model errors (gravity, initial position) stand in
 // for the experiment's truth_parameters.
 inline ModelSpec vehicle(const std::string& name, const std::string& sensorSet) {
-  const std::string dir = std::string(MBOBS_SOURCE_DIR) + "/configs";
-  const std::string path = dir + "/vehicle-parking-lot.json";
-  std::ifstream file(path);
-  if (!file) throw std::runtime_error(path + ": cannot open");
-  const auto experiment = nlohmann::json::parse(file);
-  auto modelParameters = experiment.at("model").at("parameters");
-  // The experiment's paths are relative to its folder.
-  const std::function<void(nlohmann::json&)> resolve = [&](nlohmann::json& v) {
-    if (v.is_string()) {
-      auto text = v.get<std::string>();
-      const std::string mark = "${experiment_dir}";
-      if (text.rfind(mark, 0) == 0) v = dir + text.substr(mark.size());
-    } else if (v.is_structured()) {
-      for (auto& child : v) resolve(child);
-    }
-  };
-  resolve(modelParameters);
+  // The runner's own reader: strict, with "${experiment_dir}" resolved.
+  const auto experiment = mbobs::runner::readExperimentFile(std::string(MBOBS_SOURCE_DIR) + "/configs/vehicle-parking-lot.json");
   std::vector<SensorSpec> sensors;
-  for (const auto& set : experiment.at("sensor_sets")) {
-    if (set.at("name") != sensorSet) continue;
-    for (const auto& entry : set.at("sensors")) {
-      auto parameters = entry;
-      for (const char* own : {"plugin", "std_scale", "label", "note"}) parameters.erase(own);
-      sensors.push_back({entry.at("plugin").get<std::string>(), parameters, entry.value("std_scale", nlohmann::json())});
-    }
-  }
-  if (sensors.empty()) throw std::runtime_error(path + ": no sensor set \"" + sensorSet + "\"");
+  for (const auto& set : experiment.sensorSets)
+    if (set.name == sensorSet)
+      for (const auto& entry : set.sensors) sensors.push_back({entry.plugin, entry.parameters, entry.stdScale});
+  if (sensors.empty()) throw std::runtime_error(experiment.file + ": no sensor set \"" + sensorSet + "\"");
+  const auto modelParameters = experiment.modelParameters;
   ModelSpec spec{name, "vehicle", 0,
                  [modelParameters] { return mbobs::PluginRegistry::instance().createModel("vehicle", modelParameters); },
                  sensors};
   spec.truthFormulation = "ali3p";
-  spec.dt = experiment.at("dt").get<double>();
-  for (const auto& f : experiment.at("filters"))
-    spec.filterParameters[f.at("plugin").get<std::string>()] = f.value("parameters", nlohmann::json::object());
+  spec.dt = experiment.dt;
+  for (const auto& f : experiment.filters) spec.filterParameters[f.plugin] = f.parameters;
   if (spec.filterParameters.contains("errorEKF")) {
     auto projected = spec.filterParameters["errorEKF"];
     projected["correction"] = "projected";
@@ -248,9 +228,7 @@ struct Scenario {
       filterSensors.add(makeSensor(s, *filterModel));
       const auto channels = static_cast<std::size_t>(filterSensors.dimension()) - scale.size();
       for (std::size_t k = 0; k < channels; ++k)
-        scale.push_back(s.stdScale.is_null()     ? 1.0
-                        : s.stdScale.is_number() ? s.stdScale.get<double>()
-                                                 : s.stdScale.at(k).get<double>());
+        scale.push_back(s.stdScale.empty() ? 1.0 : s.stdScale[s.stdScale.size() == 1 ? 0 : k]);
     }
     dt = spec.dt;
     penalty = parametersOn(spec, "errorEKF", nlohmann::json::object()).value("penalty", penalty);
