@@ -54,6 +54,9 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   const std::string updateMode = reader.string("update", "batch");
   const std::string startAcceleration = reader.string("start_acceleration", "zero");
   const std::string accelerationJacobian = reader.string("acceleration_jacobian", "kinematic");
+  const std::string transition = reader.string("transition", "kinematic");
+  const bool refreshGiven = reader.has("transition_refresh_steps");
+  const int transitionRefresh = reader.integer("transition_refresh_steps", 1);
   const std::vector<std::string> excluded = dofNameList(reader, "excluded_dofs");
   const std::vector<std::string> kinematicDofs = dofNameList(reader, "acceleration_kinematic_dofs");
   const nlohmann::json headingVelocity = reader.has("heading_velocity") ? reader.value("heading_velocity") : nlohmann::json();
@@ -64,6 +67,16 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   if (accelerationJacobian != "kinematic" && accelerationJacobian != "dynamic")
     throw InputError(reader.locationOf("acceleration_jacobian") + ": expected \"kinematic\" or \"dynamic\", got \"" +
                      accelerationJacobian + "\"");
+  if (transition != "kinematic" && transition != "dynamic")
+    throw InputError(reader.locationOf("transition") + ": expected \"kinematic\" or \"dynamic\", got \"" +
+                     transition + "\"");
+  if (refreshGiven && transition != "dynamic")
+    throw InputError(reader.locationOf("transition_refresh_steps") +
+                     ": expected no transition_refresh_steps with \"transition\": \"" + transition +
+                     "\" (it paces the dynamic transition's linearisation), got one");
+  if (transitionRefresh < 1)
+    throw InputError(reader.locationOf("transition_refresh_steps") + ": expected an integer ≥ 1, got " +
+                     std::to_string(transitionRefresh));
   if (updateMode != "batch" && updateMode != "sequential")
     throw InputError(reader.locationOf("update") + ": expected \"batch\" or \"sequential\", got \"" +
                      updateMode + "\"");
@@ -95,6 +108,8 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   resolved_["start_acceleration"] = startAcceleration;
   resolved_["acceleration_jacobian"] = accelerationJacobian;
   resolved_["excluded_dofs"] = excluded;
+  resolved_["transition"] = transition;
+  if (transition == "dynamic") resolved_["transition_refresh_steps"] = transitionRefresh;
 
   const int n = model_->coordinateCount();
   const int f = model_->dofCount();
@@ -141,7 +156,11 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   for (std::size_t i = 0; i < kinematicDofs.size(); ++i)
     kinematicOnly.push_back(dofAt(reader, *model_, "acceleration_kinematic_dofs", i, kinematicDofs[i]));
   dynamicAcceleration_ = accelerationSensors_ && accelerationJacobian == "dynamic";
-  if (dynamicAcceleration_) sensitivity_ = AccelerationSensitivity(*model_, std::move(kinematicOnly));
+  dynamicTransition_ = transition == "dynamic";
+  transitionRefresh_ = transitionRefresh;
+  haveDynamicTransition_ = false;
+  readingStepsSinceTransition_ = 0;
+  if (dynamicAcceleration_ || dynamicTransition_) sensitivity_ = AccelerationSensitivity(*model_, std::move(kinematicOnly));
   resolved_["acceleration_kinematic_dofs"] = kinematicDofs;
   phases_ = {};
   update_ = std::make_unique<KalmanUpdate>(2 * e, p);
@@ -159,6 +178,13 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   hqp_.resize(p, n);
   hqpp_.resize(p, n);
   scratch_.resize(2 * e, 2 * e);
+  F_ = Eigen::MatrixXd::Identity(2 * e, 2 * e);
+  F_.topRightCorner(e, e).diagonal().setConstant(dt_);
+  if (dynamicTransition_) {
+    transitionLhs_.resize(2 * e, 2 * e);
+    transitionRhs_.resize(2 * e, 2 * e);
+    transitionLu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(2 * e);
+  }
   variance_ = setup.measurementStd.array().square();
   predicted_.resize(p);
   innovation_.resize(p);
@@ -167,6 +193,35 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   zp_.resize(f);
   dq_.resize(n);
   health_ = {};
+}
+
+void ErrorEkf::buildTransition() {
+  // A = [0 I; ∂z̈/∂z ∂z̈/∂ż] on the estimated DOFs (the excluded ones' couplings are left out, as
+  // their errors are). The trapezoidal rule on δẋ = A δx gives (I − Δt/2·A) δx' = (I + Δt/2·A) δx.
+  const int e = static_cast<int>(estimated_.size());
+  const double half = 0.5 * dt_;
+  const auto& byPosition = sensitivity_.byPosition();
+  const auto& byVelocity = sensitivity_.byVelocity();
+  transitionLhs_.setIdentity();
+  transitionRhs_.setIdentity();
+  for (int k = 0; k < e; ++k) {
+    transitionLhs_(k, e + k) = -half;
+    transitionRhs_(k, e + k) = half;
+    const int row = estimated_[static_cast<std::size_t>(k)];
+    for (int l = 0; l < e; ++l) {
+      const int column = estimated_[static_cast<std::size_t>(l)];
+      transitionLhs_(e + k, l) = -half * byPosition(row, column);
+      transitionRhs_(e + k, l) = half * byPosition(row, column);
+      transitionLhs_(e + k, e + l) -= half * byVelocity(row, column);
+      transitionRhs_(e + k, e + l) += half * byVelocity(row, column);
+    }
+  }
+  transitionLu_.compute(transitionLhs_);
+  F_.noalias() = transitionLu_.solve(transitionRhs_);
+  if (!F_.allFinite())
+    throw NumericalError("errorEKF \"transition\": \"dynamic\": I − Δt/2·A is singular at t = " +
+                         std::to_string(state_.t) + " s");
+  haveDynamicTransition_ = true;
 }
 
 NoiseParameters::DofState ErrorEkf::estimatedNoise(const NoiseParameters::DofState& all) const {
@@ -226,7 +281,11 @@ void ErrorEkf::step(const Measurement& measurement) {
   // 2. Error-state prediction: δx⁻ = 0, P⁻ = F P Fᵀ + Qd. With F = [I Δt·I; 0 I] and P in
   // blocks [A B; C D] (e × e each), F P Fᵀ = [(A + Δt C) + Δt (B + Δt D), B + Δt D; C + Δt D, D]:
   // O(e²) instead of two O(e³) products (the same sums in the same order).
-  {
+  if (haveDynamicTransition_) {
+    scratch_.noalias() = F_ * P_;
+    P_.noalias() = scratch_ * F_.transpose();
+    P_ += Qd_;
+  } else {
     const int e = static_cast<int>(estimated_.size());
     auto A = P_.topLeftCorner(e, e);
     auto B = P_.topRightCorner(e, e);
@@ -251,8 +310,17 @@ void ErrorEkf::step(const Measurement& measurement) {
     sensors_->measure(state_.q, state_.qp, state_.qpp, predicted_);
     sensors_->jacobians(state_.q, state_.qp, state_.qpp, hq_, hqp_, hqpp_);
     derivatives_->independentJacobians(hq_, hqp_, hqpp_, Hfull_.leftCols(f), Hfull_.rightCols(f), hzpp_);
-    if (dynamicAcceleration_) {
+    // The dynamic transition is refreshed from the sensitivity at this predicted state: at
+    // every step that evaluates it for the acceleration readings, else every n-th reading step.
+    const bool refreshTransition =
+        dynamicTransition_ && (dynamicAcceleration_ || ++readingStepsSinceTransition_ >= transitionRefresh_);
+    if (dynamicAcceleration_ || refreshTransition)
       sensitivity_.compute(state_.q, state_.qp, state_.t, derivatives_->R());
+    if (refreshTransition) {
+      buildTransition();
+      readingStepsSinceTransition_ = 0;
+    }
+    if (dynamicAcceleration_) {
       Hfull_.leftCols(f).noalias() += hzpp_ * sensitivity_.byPosition();
       Hfull_.rightCols(f).noalias() += hzpp_ * sensitivity_.byVelocity();
     }

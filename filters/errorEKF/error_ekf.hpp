@@ -25,8 +25,17 @@
 /// DOF, "velocity": [DOF, DOF]}: a correction of the angle also turns that velocity, see
 /// heading_velocity.hpp), "acceleration_jacobian" ("kinematic" | "dynamic": acceleration readings
 /// also see the state error through the forces, acceleration_sensitivity.hpp),
-/// "acceleration_kinematic_dofs" (DOF names without that position term). init_var_z, init_var_zp and the two transition noises may be objects
-/// keyed by DOF name (NoiseParameters::PerDof). Supports FilterSetup::gateChi2.
+/// "acceleration_kinematic_dofs" (DOF names without that position term), "transition"
+/// ("kinematic": F = [I Δt·I; 0 I], the reference | "dynamic": F from the filter's model
+/// linearised, δz̈ ≈ ∂z̈/∂z δz + ∂z̈/∂ż δż (acceleration_sensitivity.hpp) on the estimated DOFs,
+/// discretised by the trapezoidal rule as ALI3-P integrates: F = (I − Δt/2·A)⁻¹(I + Δt/2·A).
+/// On a vehicle the chassis speed and the wheel spins are tied by the tyres' slip stiffness
+/// (a mode of about a millisecond); with the kinematic F their errors are independent and each
+/// correction changes the slip, "dynamic" corrects them together), "transition_refresh_steps"
+/// (n ≥ 1, only with "dynamic": the linearisation is evaluated at every n-th step with readings,
+/// and at every step whose acceleration readings evaluate it anyway). init_var_z, init_var_zp
+/// and the two transition noises may be objects keyed by DOF name (NoiseParameters::PerDof).
+/// Supports FilterSetup::gateChi2.
 ///
 /// Cost: without acceleration sensors the sensor Jacobians need only R and ∂q̇/∂z
 /// (KinematicDerivatives::computeVelocityLevel), so a step is one ALI3-P step plus O(n) work
@@ -34,6 +43,8 @@
 /// adds M, K and C and their products with R at every step with acceleration readings: on their
 /// sparse patterns, O(nnz·f + n·f²), for a model with a sparse structure; dense (O(n²f)) otherwise.
 #include <memory>
+
+#include <Eigen/LU>
 
 #include "acceleration_sensitivity.hpp"
 #include "heading_velocity.hpp"
@@ -70,6 +81,9 @@ public:
   FilterHealth health() const override { return health_; }
   Eigen::VectorXd lastInnovation() const override { return update_->appliedInnovation(); }
   double lastNis() const override { return update_->nis(); }
+  /// The error-state transition F (2e×2e, layout()) the next prediction uses: [I Δt·I; 0 I]
+  /// until a "dynamic" transition has been evaluated.
+  const Eigen::MatrixXd& transition() const { return F_; }
 
 private:
   const Model* model_ = nullptr;
@@ -84,6 +98,14 @@ private:
   AccelerationSensitivity sensitivity_;
   NoiseParameters::DofState estimatedNoise(const NoiseParameters::DofState& all) const;
   bool accelerationSensors_ = false;
+  // "transition": "dynamic": F_ is rebuilt from sensitivity_ (see buildTransition).
+  bool dynamicTransition_ = false;
+  bool haveDynamicTransition_ = false;  // F_ holds a dynamic transition (else [I Δt·I; 0 I])
+  int transitionRefresh_ = 1;
+  int readingStepsSinceTransition_ = 0;
+  Eigen::MatrixXd F_, transitionLhs_, transitionRhs_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> transitionLu_;
+  void buildTransition();
   bool phaseTiming_ = false;
   PhaseTimes phases_;
   nlohmann::json resolved_;

@@ -107,6 +107,13 @@ TEST_CASE("errorEKF: excluded DOFs leave the error state and follow the dynamics
     CHECK_THROWS_WITH(bad.initialize(setup), Catch::Contains("penalty"));
     setup.parameters = {{"penalty", 1e10}, {"formulation", "matrixr"}};
     CHECK_THROWS_WITH(bad.initialize(setup), Catch::Contains("penalty") && Catch::Contains("matrixr"));
+    // The transition's refresh paces the dynamic transition only.
+    setup.parameters = {{"transition", "exact"}};
+    CHECK_THROWS_WITH(bad.initialize(setup), Catch::Contains("\"kinematic\" or \"dynamic\""));
+    setup.parameters = {{"transition_refresh_steps", 2}};
+    CHECK_THROWS_WITH(bad.initialize(setup), Catch::Contains("transition_refresh_steps") && Catch::Contains("kinematic"));
+    setup.parameters = {{"transition", "dynamic"}, {"transition_refresh_steps", -3}};
+    CHECK_THROWS_WITH(bad.initialize(setup), Catch::Contains("integer ≥ 1, got -3"));
   }
 }
 
@@ -177,4 +184,27 @@ TEST_CASE("errorEKF: start_acceleration given follows an accurately started ALI3
   CHECK(truth.uncorrected.q == truth.truth.q);
   mbobs::SensorSet other;
   CHECK_THROWS_WITH(mbobs::simulateGroundTruth(*model, *model, 0.1, 5e-3, "rk4"), Catch::Contains("rk4"));
+}
+
+TEST_CASE("errorEKF: on the four-bar, whose only force is gravity, the dynamic transition is the kinematic one",
+          "[filters][errorEKF][transition]") {
+  // K = C = 0 there, so A = [0 I; 0 0] and (I − Δt/2·A)⁻¹(I + Δt/2·A) = [I Δt·I; 0 I] exactly:
+  // the same estimates up to the round-off of the full F P Fᵀ product against the block formula.
+  testing::Protocol protocol("fourbar", {{"gyroscope", {{"attach", "coupler"}}}}, 10, 2.0);
+  const auto kinematic = protocol.run(make, {}, true);
+  const auto dynamic = protocol.run(make, {{"transition", "dynamic"}, {"transition_refresh_steps", 3}}, true);
+  REQUIRE_FALSE(dynamic.diverged);
+  const double difference = (dynamic.q - kinematic.q).cwiseAbs().maxCoeff();
+  INFO("largest difference of q over the 2 s: " << difference);
+  CHECK(difference < 1e-9);
+  ErrorEkf filter;
+  auto setup = protocol.setup;
+  setup.parameters = {{"transition", "dynamic"}};
+  filter.initialize(setup);
+  filter.step(protocol.measurements[0]);
+  Eigen::MatrixXd expected = Eigen::MatrixXd::Identity(2, 2);
+  expected(0, 1) = setup.dt;
+  CHECK((filter.transition() - expected).cwiseAbs().maxCoeff() < 1e-15);
+  CHECK(filter.resolvedParameters().at("transition") == "dynamic");
+  CHECK(filter.resolvedParameters().at("transition_refresh_steps") == 1);
 }

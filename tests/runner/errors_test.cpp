@@ -271,6 +271,24 @@ TEST_CASE("errors: an errorEKF penalty that is not positive, or not for ALI3-P",
           {at, "parameters/penalty: expected no penalty with \"formulation\": \"matrixr\" (the penalty α is ALI3-P's), got one"});
 }
 
+TEST_CASE("errors: an errorEKF transition out of its choices, or a refresh without the dynamic one", "[runner][errors]") {
+  const auto withParameters = [](const json& parameters) {
+    json study = smallStudy();
+    study["filters"][0]["parameters"] = parameters;
+    return study;
+  };
+  const std::string at = "bad.json: /filters/0/parameters: filter 'errorEKF' on sensor set 'gyro coupler': ";
+  refused(withParameters({{"transition", "linear"}}),
+          {at, "parameters/transition: expected \"kinematic\" or \"dynamic\", got \"linear\""});
+  refused(withParameters({{"transition_refresh_steps", 5}}),
+          {at, "parameters/transition_refresh_steps: expected no transition_refresh_steps with \"transition\": "
+               "\"kinematic\" (it paces the dynamic transition's linearisation), got one"});
+  refused(withParameters({{"transition", "dynamic"}, {"transition_refresh_steps", 0}}),
+          {at, "parameters/transition_refresh_steps: expected an integer ≥ 1, got 0"});
+  refused(withParameters({{"transition", "dynamic"}, {"transition_refresh_steps", 2.5}}),
+          {at, "parameters/transition_refresh_steps: expected an integer, got number 2.5"});
+}
+
 TEST_CASE("errors: a gate_chi2 that is not positive, or on a filter without gates", "[runner][errors]") {
   refused(sensor(smallStudy(), "gate_chi2", -1),
           {"bad.json: /sensor_sets/0/sensors/0/gate_chi2: expected a positive number (chi-square threshold per channel, "

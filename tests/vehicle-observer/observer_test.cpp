@@ -107,19 +107,54 @@ TEST_CASE("vehicle observer: errorEKF on Hall + GPS estimates the heading and le
   CHECK(r.filter.at("yaw") < r.uncorrected.at("yaw") / 3);
   CHECK(travel < travelU);
   CHECK(load < loadU);
-  // The sideslip is not better yet: the uncorrected model's comes from the same dynamics, and
-  // every GPS velocity reading nudges the lateral velocity (about 1.3x over this drive, 1.2x
-  // over 20 s; without heading_velocity 5-10x).
-  CHECK(sideslip < 1.5 * sideslipU);
+  // The sideslip is better than the uncorrected model's (0.5x over this drive) with the dynamic
+  // transition, which corrects the lateral velocity together with what the tyres tie it to; with
+  // the reference's F every GPS velocity reading nudged the lateral velocity alone (1.3x worse).
+  CHECK(sideslip < sideslipU);
 
-  SECTION("without heading_velocity the heading error stays and the car crabs") {
-    const auto plain = drive(0, 8.0, 1.0, {{"heading_velocity", nullptr}});
+  // The reference's transition F = [I Δt·I; 0 I] (the shipped config's is the dynamic one).
+  const nlohmann::json referenceTransition = {{"transition", "kinematic"}, {"transition_refresh_steps", nullptr}};
+
+  SECTION("with the reference transition and without heading_velocity the heading error stays and the car crabs") {
+    auto changes = referenceTransition;
+    changes["heading_velocity"] = nullptr;
+    const auto plain = drive(0, 8.0, 1.0, changes);
     INFO("yaw " << plain.filter.at("yaw") << ", sideslip " << plain.filter.at("sideslip_rad") << ", tyre load "
                 << meanOf(plain.filter, "tyre_load_"));
     CHECK(plain.filter.at("yaw") > r.uncorrected.at("yaw") / 2);
     CHECK(plain.filter.at("sideslip_rad") > 3 * sideslip);
     CHECK(meanOf(plain.filter, "tyre_load_") > load);
   }
+
+  SECTION("with the dynamic transition the velocity readings see the heading without heading_velocity") {
+    // The tyres tie the lateral velocity to the heading (a heading error is a slip angle), and
+    // the dynamic F carries that into P: a GPS velocity across the track then corrects the yaw.
+    const auto plain = drive(0, 8.0, 1.0, {{"heading_velocity", nullptr}});
+    INFO("yaw " << plain.filter.at("yaw") << ", sideslip " << plain.filter.at("sideslip_rad"));
+    CHECK(plain.filter.at("yaw") < r.uncorrected.at("yaw") / 3);
+    CHECK(plain.filter.at("sideslip_rad") < sideslipU);
+  }
+}
+
+TEST_CASE("vehicle observer: with the dynamic transition the corrections keep the tyre slip",
+          "[vehicle][observer][transition]") {
+  const auto dynamic = drive(0, 8.0, 1.0, nlohmann::json::object());
+  const auto kinematic = drive(0, 8.0, 1.0, {{"transition", "kinematic"}, {"transition_refresh_steps", nullptr}});
+  const auto& d = dynamic.filter;
+  const auto& k = kinematic.filter;
+  INFO("dynamic / kinematic: speed " << d.at("speed_m_s") << " / " << k.at("speed_m_s") << " m/s, sideslip "
+                                     << d.at("sideslip_rad") << " / " << k.at("sideslip_rad") << " rad, tyre force x "
+                                     << meanOf(d, "tyre_force_x_") << " / " << meanOf(k, "tyre_force_x_")
+                                     << " N, horizontal " << d.at("horizontal_position") << " / "
+                                     << k.at("horizontal_position") << " m");
+  // With F = [I Δt·I; 0 I] the GPS corrects the chassis velocity and the Hall sensors the wheel
+  // spins independently, so every correction changes the longitudinal slip and the tyre force
+  // jumps; the dynamic F moves them together.
+  CHECK(meanOf(d, "tyre_force_x_") < 0.6 * meanOf(k, "tyre_force_x_"));
+  CHECK(d.at("speed_m_s") < k.at("speed_m_s"));
+  CHECK(d.at("sideslip_rad") < k.at("sideslip_rad"));
+  // The position stays about as good (the GPS decides it): within 15 %.
+  CHECK(d.at("horizontal_position") < 1.15 * k.at("horizontal_position"));
 }
 
 TEST_CASE("vehicle observer: with the accelerometer's Jacobian through the dynamics the IMU helps",
@@ -144,7 +179,11 @@ TEST_CASE("vehicle observer: with the accelerometer's Jacobian through the dynam
   CHECK(r.at("sideslip_rad") < hall.filter.at("sideslip_rad"));
 
   SECTION("with the kinematic Jacobian the force-model errors turn the car and load the tyres") {
-    const auto kinematic = drive(1, 8.0, 1.0, {{"acceleration_jacobian", "kinematic"}});
+    // With the reference transition; with the dynamic one the same happens more slowly (over the
+    // 30 s drive: sideslip 0.03 rad against 0.0008, docs/vehicle.md).
+    const auto kinematic = drive(1, 8.0, 1.0,
+                                 {{"acceleration_jacobian", "kinematic"}, {"transition", "kinematic"},
+                                  {"transition_refresh_steps", nullptr}});
     INFO("kinematic: sideslip " << kinematic.filter.at("sideslip_rad") << ", tyre load "
                                 << meanOf(kinematic.filter, "tyre_load_"));
     CHECK(kinematic.filter.at("sideslip_rad") > 10 * r.at("sideslip_rad"));

@@ -1,0 +1,146 @@
+// errorEKF's "transition": "dynamic" on the vehicle: its F against finite differences of one
+// ALI3-P step of the filter's model (the map the error actually goes through). What it buys on
+// the drive is in observer_test.cpp.
+#include <cmath>
+
+#include <catch2/catch.hpp>
+
+#include "error_ekf.hpp"
+#include "mbobs/dynamics.hpp"
+#include "mbobs/estimation.hpp"
+#include "mbobs/index_ops.hpp"
+#include "mbobs/kinematics.hpp"
+#include "mbobs/runner/experiment.hpp"
+#include "mbobs/runner/grid.hpp"
+#include "mbobs/runner/instantiate.hpp"
+
+namespace {
+using mbobs::runner::StudyFactory;
+
+// The independent coordinates and velocities after one ALI3-P step (penalty as the filter's)
+// from (q, q̇) at t, started from the consistent acceleration of that state.
+Eigen::VectorXd stepped(const mbobs::Model& model, const Eigen::VectorXd& q, const Eigen::VectorXd& qp, double t,
+                        double dt, double penalty) {
+  mbobs::Ali3pOptions options;
+  options.penalty = penalty;
+  options.startFromGivenAcceleration = true;
+  auto stepper = mbobs::makeAli3p(model, options);
+  stepper->reset();
+  mbobs::State s;
+  s.t = t;
+  s.q = q;
+  s.qp = qp;
+  s.qpp.resize(q.size());
+  stepper->accelerations(s.q, s.qp, s.t, s.qpp);
+  REQUIRE(stepper->step(s, dt).converged);
+  const auto& ind = model.independentIndices();
+  const auto f = static_cast<Eigen::Index>(ind.size());
+  Eigen::VectorXd out(2 * f), z(f), zp(f);
+  mbobs::gather(s.q, ind, z);
+  mbobs::gather(s.qp, ind, zp);
+  out << z, zp;
+  return out;
+}
+
+// (q, q̇) with independent coordinate k moved by dz and independent velocity k by dzp, the
+// dependent ones from the position and velocity problems.
+void perturbed(mbobs::Kinematics& kinematics, const mbobs::Model& model, const mbobs::State& base, int k, double dz,
+               double dzp, Eigen::VectorXd& q, Eigen::VectorXd& qp) {
+  const auto& ind = model.independentIndices();
+  Eigen::VectorXd zp(static_cast<Eigen::Index>(ind.size()));
+  mbobs::gather(base.qp, ind, zp);
+  q = base.q;
+  q[ind[static_cast<std::size_t>(k)]] += dz;
+  zp[k] += dzp;
+  kinematics.setTime(base.t);
+  REQUIRE(kinematics.solvePosition(q, false).converged);
+  qp.resize(q.size());
+  kinematics.solveVelocity(zp, qp);
+}
+}  // namespace
+
+TEST_CASE("vehicle observer: the dynamic transition is the linearised ALI3-P step",
+          "[vehicle][observer][transition]") {
+  auto e = mbobs::runner::readExperimentFile(std::string(MBOBS_TEST_SOURCE_DIR) + "/configs/vehicle-parking-lot.json");
+  e.duration = 0.5;
+  auto& parameters = e.filters[0].parameters;
+  parameters["transition"] = "dynamic";
+  parameters["transition_refresh_steps"] = 1;
+  // The shipped list leaves x and y out of ∂z̈/∂z (they reach the forces only through the terrain
+  // under the tyres); here the whole linearisation is compared, and the list's effect below.
+  const auto kinematicOnly = parameters.at("acceleration_kinematic_dofs");
+  parameters["acceleration_kinematic_dofs"] = nlohmann::json::array();
+  StudyFactory factory(e, false);
+  const auto truth = factory.truthModel();
+  const auto bad = factory.filterModel(0);
+  const auto g = mbobs::simulateGroundTruth(*truth, *bad, e.duration, e.dt, e.truthFormulation);
+  const auto readings = mbobs::synthesizeMeasurements(factory.sensors(*truth, 0, StudyFactory::Side::truth), g,
+                                                      mbobs::runner::repetitionSeed(e.seed, 0));
+  const auto sensors = factory.sensors(*bad, 0, StudyFactory::Side::filter);
+  mbobs::filters::ErrorEkf filter;
+  filter.initialize(factory.filterSetup(*bad, sensors, 0, 0));
+  for (std::size_t i = 0; i < 100; ++i) filter.step(readings[i]);  // 0.4 s in, at 4 m/s
+
+  // Central differences of the step map over the estimated DOFs, in the filter's layout.
+  const auto layout = filter.layout();
+  const int f = bad->dofCount();
+  std::vector<int> estimated;
+  for (int j = 0; j < f; ++j)
+    if (layout.position[static_cast<std::size_t>(j)] >= 0) estimated.push_back(j);
+  const auto e2 = static_cast<Eigen::Index>(2 * estimated.size());
+  const auto ne = static_cast<Eigen::Index>(estimated.size());
+  const mbobs::State base = filter.estimate();
+  const double penalty = filter.resolvedParameters().at("penalty").get<double>();
+  mbobs::Kinematics kinematics(*bad);
+  Eigen::MatrixXd differenced(e2, e2);
+  Eigen::VectorXd qPlus, qpPlus, qMinus, qpMinus;
+  for (Eigen::Index c = 0; c < e2; ++c) {
+    const int k = estimated[static_cast<std::size_t>(c % ne)];
+    const bool velocity = c >= ne;
+    const double h = velocity ? 1e-4 : 1e-5;  // m/s or rad/s; m or rad
+    perturbed(kinematics, *bad, base, k, velocity ? 0.0 : h, velocity ? h : 0.0, qPlus, qpPlus);
+    perturbed(kinematics, *bad, base, k, velocity ? 0.0 : -h, velocity ? -h : 0.0, qMinus, qpMinus);
+    const Eigen::VectorXd column = (stepped(*bad, qPlus, qpPlus, base.t, e.dt, penalty) -
+                                    stepped(*bad, qMinus, qpMinus, base.t, e.dt, penalty)) / (2.0 * h);
+    for (Eigen::Index r = 0; r < ne; ++r) {
+      differenced(r, c) = column[estimated[static_cast<std::size_t>(r)]];
+      differenced(ne + r, c) = column[f + estimated[static_cast<std::size_t>(r)]];
+    }
+  }
+  Eigen::MatrixXd kinematic = Eigen::MatrixXd::Identity(e2, e2);
+  kinematic.topRightCorner(ne, ne).diagonal().setConstant(e.dt);
+  const Eigen::MatrixXd& dynamic = filter.transition();
+  REQUIRE(dynamic.rows() == e2);
+  // The velocity rows carry the tyres: the wheel spins and the chassis velocity relax together
+  // within a few milliseconds, which [I Δt·I; 0 I] leaves out entirely.
+  const auto velocityRows = [&](const Eigen::MatrixXd& m) { return m.bottomRows(ne); };
+  const double scale = velocityRows(differenced).norm();
+  const double dynamicError = (velocityRows(dynamic) - velocityRows(differenced)).norm() / scale;
+  const double kinematicError = (velocityRows(kinematic) - velocityRows(differenced)).norm() / scale;
+  const double wholeError = (dynamic - differenced).norm() / differenced.norm();
+  INFO("relative error of the velocity rows: dynamic " << dynamicError << ", kinematic " << kinematicError
+                                                       << "; of the whole F: dynamic " << wholeError);
+  // The linearisation leaves out ∂M/∂q, ∂R/∂q and the constraint forces (acceleration_sensitivity.hpp).
+  CHECK(dynamicError < 0.05);
+  CHECK(kinematicError > 10 * dynamicError);
+  CHECK(wholeError < 0.05);
+
+  SECTION("acceleration_kinematic_dofs have no position column in the velocity rows") {
+    REQUIRE(kinematicOnly.size() == 2);
+    auto listed = factory.filterSetup(*bad, sensors, 0, 0);
+    listed.parameters["acceleration_kinematic_dofs"] = kinematicOnly;
+    mbobs::filters::ErrorEkf withList;
+    withList.initialize(listed);
+    for (std::size_t i = 0; i < 5; ++i) withList.step(readings[i]);
+    for (const auto& name : kinematicOnly) {
+      const int dof = bad->coordinateIndex(name.get<std::string>());
+      int position = -1;  // of the DOF in independentIndices()
+      for (int j = 0; j < f; ++j)
+        if (bad->independentIndices()[static_cast<std::size_t>(j)] == dof) position = j;
+      REQUIRE(position >= 0);
+      const int column = layout.position[static_cast<std::size_t>(position)];
+      CHECK(withList.transition().col(column).bottomRows(ne).isZero());
+      CHECK(differenced.col(column).bottomRows(ne).norm() > 1.0);  // what the list leaves out
+    }
+  }
+}
