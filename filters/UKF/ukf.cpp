@@ -58,10 +58,16 @@ void Ukf::initialize(const FilterSetup& setup) {
   trapezoidal.tolerance = reader.positiveNumber("trapezoidal_tolerance", trapezoidal.tolerance);
   trapezoidal.maxIterations = reader.integer("trapezoidal_max_iterations", trapezoidal.maxIterations);
   minEigenvalue_ = reader.nonNegativeNumber("min_eigenvalue", 1e-12);
+  const bool penaltyGiven = reader.has("penalty");
+  Ali3pOptions ali3p;
+  ali3p.penalty = reader.positiveNumber("penalty", ali3p.penalty);
   reader.finish();
-  if (integrator != "trapezoidal" && integrator != "euler")
-    throw InputError(reader.locationOf("integrator") + ": expected \"trapezoidal\" or \"euler\", got \"" +
+  if (integrator != "trapezoidal" && integrator != "euler" && integrator != "ali3p")
+    throw InputError(reader.locationOf("integrator") + ": expected \"trapezoidal\", \"euler\" or \"ali3p\", got \"" +
                      integrator + "\"");
+  if (penaltyGiven && integrator != "ali3p")
+    throw InputError(reader.locationOf("penalty") + ": expected no penalty with \"integrator\": \"" + integrator +
+                     "\" (the penalty α is ALI3-P's), got one");
   if (trapezoidal.maxIterations < 1)
     throw InputError(reader.locationOf("trapezoidal_max_iterations") + ": expected at least 1, got " +
                      std::to_string(trapezoidal.maxIterations));
@@ -81,6 +87,7 @@ void Ukf::initialize(const FilterSetup& setup) {
   resolved_["beta"] = beta;
   resolved_["kappa"] = kappa;
   resolved_["integrator"] = integrator;
+  if (integrator == "ali3p") resolved_["penalty"] = ali3p.penalty;
   resolved_["baumgarte_epsilon"] = baumgarte.epsilon;
   resolved_["baumgarte_omega"] = baumgarte.omega;
   resolved_["trapezoidal_tolerance"] = trapezoidal.tolerance;
@@ -95,9 +102,17 @@ void Ukf::initialize(const FilterSetup& setup) {
   wc_[0] = weights_.covariance0;
 
   state_ = setup.initial;
-  auto solver = makeLagrangeBaumgarte(*model_, baumgarte);
-  stepper_ = integrator == "euler" ? makeForwardEuler(std::move(solver))
-                                   : makeTrapezoidal(std::move(solver), trapezoidal);
+  resetPerPoint_ = integrator == "ali3p";
+  if (resetPerPoint_) {
+    // Each point starts from its own consistent q̈ and zero multipliers: ALI3-P's state between
+    // steps (λ, the previous acceleration) belongs to one trajectory, not to 2L + 1 of them.
+    ali3p.startFromGivenAcceleration = true;
+    stepper_ = makeAli3p(*model_, ali3p);
+  } else {
+    auto solver = makeLagrangeBaumgarte(*model_, baumgarte);
+    stepper_ = integrator == "euler" ? makeForwardEuler(std::move(solver))
+                                     : makeTrapezoidal(std::move(solver), trapezoidal);
+  }
   stepper_->reset();
   kinematics_ = std::make_unique<Kinematics>(*model_);
   points_.assign(static_cast<std::size_t>(points), State(n));
@@ -196,6 +211,7 @@ void Ukf::propagateSigmaPoints() {
     kinematics_->solveVelocity(sigma_.col(j).tail(f), s.qp);
     s.t = state_.t;
     stepper_->accelerations(s.q, s.qp, s.t, s.qpp);
+    if (resetPerPoint_) stepper_->reset();
     const auto report = stepper_->step(s, dt_);
     if (!report.converged) ++health_.nonConvergedIterations;
     independentState(s, ind, propagated_.col(j));

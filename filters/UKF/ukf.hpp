@@ -39,7 +39,11 @@
 ///                                         a number, or per DOF {"<DOF>": v, "default": v});
 ///   "init_var_zpp", "transition_noise_z"  accepted (shared NoiseParameters keys) but unused;
 ///   "alpha" (1e-3, > 0), "beta" (2), "kappa" (0, α²(L + κ) > 0)  unscented scaling;
-///   "integrator" ("trapezoidal" | "euler")  per-point integration of the filter model;
+///   "integrator" ("trapezoidal" | "euler" | "ali3p")  per-point integration of the filter
+///                                         model; "ali3p": one ALI3-P step per point from its
+///                                         consistent q̈ (for stiff models such as the vehicle,
+///                                         where the trapezoidal fixed point does not converge),
+///                                         with "penalty" (1e9, its α; refused otherwise);
 ///   "baumgarte_epsilon" (1), "baumgarte_omega" (10 rad/s)  Lagrange–Baumgarte stabilization;
 ///   "trapezoidal_tolerance" (1e-10 on ‖Δq‖₂), "trapezoidal_max_iterations" (100)  fixed-point
 ///                                         iteration (read but unused with "euler");
@@ -100,6 +104,7 @@ private:
   State state_;
   std::vector<State> points_;  ///< full state of each sigma point
   std::unique_ptr<TimeStepper> stepper_;
+  bool resetPerPoint_ = false;  // "integrator": "ali3p": stepper_ reset before each point's step
   std::unique_ptr<Kinematics> kinematics_;
   Eigen::MatrixXd P_, Qd_, chol_, scratch_;
   Eigen::MatrixXd sigma_, propagated_, dev_, weighted_;     // L × (2L + 1)

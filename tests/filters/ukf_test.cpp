@@ -120,6 +120,27 @@ TEST_CASE("UKF: the Euler variant of the demo runs and differs from trapezoidal"
   CHECK_FALSE((trapezoidal.q.array() == euler.q.array()).all());
 }
 
+TEST_CASE("UKF: the ALI3-P integrator per sigma point tracks as the trapezoidal one on the four-bar",
+          "[filters][UKF]") {
+  // The two integrate the same model with the same accuracy order: their estimates must agree
+  // far better than either agrees with the truth.
+  testing::Protocol protocol("fourbar", couplerGyro, 10, 2.0);
+  const auto trapezoidal = protocol.run(makeUkf, nlohmann::json::object(), true);
+  const auto ali3p = protocol.run(makeUkf, {{"integrator", "ali3p"}, {"penalty", 1e9}}, true);
+  report("four-bar coupler gyro, ALI3-P per sigma point", ali3p);
+  REQUIRE_FALSE(ali3p.diverged);
+  const double gap = (ali3p.q - trapezoidal.q).cwiseAbs().maxCoeff();
+  INFO("largest difference of q between the integrators: " << gap << "; position RMSE "
+                                                           << ali3p.filter.meanPosition());
+  CHECK(ali3p.filter.meanPosition() < 1.1 * trapezoidal.filter.meanPosition());
+  CHECK(gap < 0.1 * ali3p.filter.meanPosition());
+  // The penalty is ALI3-P's only.
+  CHECK_THROWS_WITH(protocol.run(makeUkf, {{"penalty", 1e9}}),
+                    Catch::Contains("penalty") && Catch::Contains("\"trapezoidal\""));
+  CHECK_THROWS_WITH(protocol.run(makeUkf, {{"integrator", "ali3p"}, {"penalty", 0.0}}),
+                    Catch::Contains("penalty"));
+}
+
 TEST_CASE("UKF: a covariance with an eigenvalue <= min_eigenvalue stops the run (spec §9 #30)",
           "[filters][UKF]") {
   testing::Protocol protocol("fourbar", couplerGyro, 10, 1.0);

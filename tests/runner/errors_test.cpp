@@ -301,6 +301,21 @@ TEST_CASE("errors: a gate_chi2 that is not positive, or on a filter without gate
                 "filter 'UKF': measurement gates (gate_chi2) are not supported by this filter"});
 }
 
+TEST_CASE("errors: a UKF integrator out of its choices, or a penalty without ALI3-P", "[runner][errors]") {
+  const auto ukfWith = [](const json& parameters) {
+    json study = smallStudy();
+    study["filters"][1] = {{"plugin", "UKF"}, {"parameters", parameters}};
+    return study;
+  };
+  const std::string at = "bad.json: /filters/1/parameters: filter 'UKF' on sensor set 'gyro coupler': ";
+  refused(ukfWith({{"integrator", "rk4"}}),
+          {at, "parameters/integrator: expected \"trapezoidal\", \"euler\" or \"ali3p\", got \"rk4\""});
+  refused(ukfWith({{"penalty", 1e10}}),
+          {at, "parameters/penalty: expected no penalty with \"integrator\": \"trapezoidal\" (the penalty α is "
+               "ALI3-P's), got one"});
+  refused(ukfWith({{"integrator", "ali3p"}, {"penalty", -1}}), {at, "parameters/penalty: expected a positive number"});
+}
+
 TEST_CASE("errors: an unknown truth_formulation", "[runner][errors]") {
   json study = smallStudy();
   study["truth_formulation"] = "rk4";
