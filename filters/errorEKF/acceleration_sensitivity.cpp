@@ -22,7 +22,7 @@ AccelerationSensitivity::AccelerationSensitivity(const Model& model, std::vector
     for (Eigen::MatrixXd* square : {&M_, &K_, &C_}) square->resize(n, n);
     work_.resize(n, f);
   }
-  for (Eigen::MatrixXd* small : {&reducedMass_, &dz_, &dzp_}) small->resize(f, f);
+  for (Eigen::MatrixXd* small : {&reducedMass_, &dz_, &dzp_, &reducedStiffness_}) small->resize(f, f);
   llt_ = Eigen::LLT<Eigen::MatrixXd>(f);
 }
 
@@ -59,6 +59,7 @@ void AccelerationSensitivity::compute(const Eigen::VectorXd& q, const Eigen::Vec
     work_.noalias() = C_ * R;
     dzp_.noalias() = -R.transpose() * work_;
   }
+  reducedStiffness_ = -dz_;
   llt_.solveInPlace(dz_);
   for (const int j : kinematicOnly_) dz_.col(j).setZero();
   llt_.solveInPlace(dzp_);

@@ -37,6 +37,9 @@ public:
   void compute(const Eigen::VectorXd& q, const Eigen::VectorXd& qp, double t, const Eigen::MatrixXd& R);
   const Eigen::MatrixXd& byPosition() const { return dz_; }  ///< f×f
   const Eigen::MatrixXd& byVelocity() const { return dzp_; }  ///< f×f
+  /// K̄ = RᵀKR (f×f, N/m in the DOFs' units), the reduced stiffness of the same evaluation,
+  /// every column kept (acceleration_kinematic_dofs only clear byPosition()).
+  const Eigen::MatrixXd& reducedStiffness() const { return reducedStiffness_; }
 
   bool sparse() const { return sparse_; }
 
@@ -52,7 +55,7 @@ private:
   Eigen::MatrixXd Rt_, massWork_, kWork_, cWork_;
   // Dense path: M, K, C (n×n) and one n×f product at a time.
   Eigen::MatrixXd M_, K_, C_, work_;
-  Eigen::MatrixXd reducedMass_, dz_, dzp_;
+  Eigen::MatrixXd reducedMass_, dz_, dzp_, reducedStiffness_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
 };
 

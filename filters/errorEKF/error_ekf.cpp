@@ -55,8 +55,9 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   const std::string startAcceleration = reader.string("start_acceleration", "zero");
   const std::string accelerationJacobian = reader.string("acceleration_jacobian", "kinematic");
   const std::string transition = reader.string("transition", "kinematic");
-  const bool refreshGiven = reader.has("transition_refresh_steps");
-  const int transitionRefresh = reader.integer("transition_refresh_steps", 1);
+  const bool refreshGiven = reader.has("sensitivity_refresh_steps");
+  const int sensitivityRefresh = reader.integer("sensitivity_refresh_steps", 1);
+  const std::vector<std::string> quasiStaticNames = dofNameList(reader, "quasi_static_dofs");
   const std::vector<std::string> excluded = dofNameList(reader, "excluded_dofs");
   const std::vector<std::string> kinematicDofs = dofNameList(reader, "acceleration_kinematic_dofs");
   const nlohmann::json headingVelocity = reader.has("heading_velocity") ? reader.value("heading_velocity") : nlohmann::json();
@@ -70,13 +71,13 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   if (transition != "kinematic" && transition != "dynamic")
     throw InputError(reader.locationOf("transition") + ": expected \"kinematic\" or \"dynamic\", got \"" +
                      transition + "\"");
-  if (refreshGiven && transition != "dynamic")
-    throw InputError(reader.locationOf("transition_refresh_steps") +
-                     ": expected no transition_refresh_steps with \"transition\": \"" + transition +
-                     "\" (it paces the dynamic transition's linearisation), got one");
-  if (transitionRefresh < 1)
-    throw InputError(reader.locationOf("transition_refresh_steps") + ": expected an integer ≥ 1, got " +
-                     std::to_string(transitionRefresh));
+  if (refreshGiven && transition != "dynamic" && quasiStaticNames.empty())
+    throw InputError(reader.locationOf("sensitivity_refresh_steps") +
+                     ": expected no sensitivity_refresh_steps without \"transition\": \"dynamic\" or "
+                     "quasi_static_dofs (it paces their linearisation), got one");
+  if (sensitivityRefresh < 1)
+    throw InputError(reader.locationOf("sensitivity_refresh_steps") + ": expected an integer ≥ 1, got " +
+                     std::to_string(sensitivityRefresh));
   if (updateMode != "batch" && updateMode != "sequential")
     throw InputError(reader.locationOf("update") + ": expected \"batch\" or \"sequential\", got \"" +
                      updateMode + "\"");
@@ -109,7 +110,8 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   resolved_["acceleration_jacobian"] = accelerationJacobian;
   resolved_["excluded_dofs"] = excluded;
   resolved_["transition"] = transition;
-  if (transition == "dynamic") resolved_["transition_refresh_steps"] = transitionRefresh;
+  resolved_["quasi_static_dofs"] = quasiStaticNames;
+  if (transition == "dynamic" || !quasiStaticNames.empty()) resolved_["sensitivity_refresh_steps"] = sensitivityRefresh;
 
   const int n = model_->coordinateCount();
   const int f = model_->dofCount();
@@ -157,10 +159,26 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
     kinematicOnly.push_back(dofAt(reader, *model_, "acceleration_kinematic_dofs", i, kinematicDofs[i]));
   dynamicAcceleration_ = accelerationSensors_ && accelerationJacobian == "dynamic";
   dynamicTransition_ = transition == "dynamic";
-  transitionRefresh_ = transitionRefresh;
+  sensitivityRefresh_ = sensitivityRefresh;
   haveDynamicTransition_ = false;
-  readingStepsSinceTransition_ = 0;
-  if (dynamicAcceleration_ || dynamicTransition_) sensitivity_ = AccelerationSensitivity(*model_, std::move(kinematicOnly));
+  readingStepsSinceSensitivity_ = 0;
+  quasiStaticColumns_.clear();
+  excludedDofs_.clear();
+  for (int j = 0; j < f; ++j)
+    if (!keep[static_cast<std::size_t>(j)]) excludedDofs_.push_back(j);
+  for (std::size_t i = 0; i < quasiStaticNames.size(); ++i) {
+    const int dof = dofAt(reader, *model_, "quasi_static_dofs", i, quasiStaticNames[i]);
+    const auto at = std::find(estimated_.begin(), estimated_.end(), dof);
+    if (at == estimated_.end())
+      throw InputError(reader.locationOf("quasi_static_dofs") + "/" + std::to_string(i) + ": expected an estimated DOF (not in excluded_dofs), got '" +
+                       quasiStaticNames[i] + "'");
+    quasiStaticColumns_.push_back(static_cast<int>(at - estimated_.begin()));
+  }
+  if (!quasiStaticColumns_.empty() && excludedDofs_.empty())
+    throw InputError(reader.locationOf("quasi_static_dofs") +
+                     ": expected excluded_dofs to move (the quasi-static response is that of the excluded DOFs), got none");
+  const bool quasiStatic = !quasiStaticColumns_.empty();
+  if (dynamicAcceleration_ || dynamicTransition_ || quasiStatic) sensitivity_ = AccelerationSensitivity(*model_, std::move(kinematicOnly));
   resolved_["acceleration_kinematic_dofs"] = kinematicDofs;
   phases_ = {};
   update_ = std::make_unique<KalmanUpdate>(2 * e, p);
@@ -180,6 +198,14 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   scratch_.resize(2 * e, 2 * e);
   F_ = Eigen::MatrixXd::Identity(2 * e, 2 * e);
   F_.topRightCorner(e, e).diagonal().setConstant(dt_);
+  quasiStatic_.resize(0, 0);
+  if (quasiStatic) {
+    const auto x = static_cast<Eigen::Index>(excludedDofs_.size());
+    const auto c = static_cast<Eigen::Index>(quasiStaticColumns_.size());
+    excludedStiffness_.resize(x, x);
+    drivingStiffness_.resize(x, c);
+    excludedStiffnessLu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(x);
+  }
   if (dynamicTransition_) {
     transitionLhs_.resize(2 * e, 2 * e);
     transitionRhs_.resize(2 * e, 2 * e);
@@ -222,6 +248,26 @@ void ErrorEkf::buildTransition() {
     throw NumericalError("errorEKF \"transition\": \"dynamic\": I − Δt/2·A is singular at t = " +
                          std::to_string(state_.t) + " s");
   haveDynamicTransition_ = true;
+}
+
+void ErrorEkf::buildQuasiStaticResponse() {
+  // Static equilibrium of the excluded DOFs under a displacement of the driving ones:
+  // K̄_EE δz_E + K̄_Ej δz_j = 0 (K̄ = RᵀKR at the predicted state).
+  const auto& stiffness = sensitivity_.reducedStiffness();
+  const auto x = static_cast<Eigen::Index>(excludedDofs_.size());
+  for (Eigen::Index a = 0; a < x; ++a) {
+    const int row = excludedDofs_[static_cast<std::size_t>(a)];
+    for (Eigen::Index b = 0; b < x; ++b) excludedStiffness_(a, b) = stiffness(row, excludedDofs_[static_cast<std::size_t>(b)]);
+    for (Eigen::Index c = 0; c < drivingStiffness_.cols(); ++c)
+      drivingStiffness_(a, c) =
+          -stiffness(row, estimated_[static_cast<std::size_t>(quasiStaticColumns_[static_cast<std::size_t>(c)])]);
+  }
+  excludedStiffnessLu_.compute(excludedStiffness_);
+  quasiStatic_.resize(x, drivingStiffness_.cols());  // no-op after the first evaluation
+  quasiStatic_.noalias() = excludedStiffnessLu_.solve(drivingStiffness_);
+  if (!quasiStatic_.allFinite())
+    throw NumericalError("errorEKF quasi_static_dofs: the excluded DOFs' reduced stiffness K̄_EE is singular at t = " +
+                         std::to_string(state_.t) + " s (do they all have a stiffness, e.g. springs or tyres?)");
 }
 
 NoiseParameters::DofState ErrorEkf::estimatedNoise(const NoiseParameters::DofState& all) const {
@@ -310,15 +356,18 @@ void ErrorEkf::step(const Measurement& measurement) {
     sensors_->measure(state_.q, state_.qp, state_.qpp, predicted_);
     sensors_->jacobians(state_.q, state_.qp, state_.qpp, hq_, hqp_, hqpp_);
     derivatives_->independentJacobians(hq_, hqp_, hqpp_, Hfull_.leftCols(f), Hfull_.rightCols(f), hzpp_);
-    // The dynamic transition is refreshed from the sensitivity at this predicted state: at
-    // every step that evaluates it for the acceleration readings, else every n-th reading step.
-    const bool refreshTransition =
-        dynamicTransition_ && (dynamicAcceleration_ || ++readingStepsSinceTransition_ >= transitionRefresh_);
-    if (dynamicAcceleration_ || refreshTransition)
-      sensitivity_.compute(state_.q, state_.qp, state_.t, derivatives_->R());
-    if (refreshTransition) {
-      buildTransition();
-      readingStepsSinceTransition_ = 0;
+    // The dynamic transition and the quasi-static response are refreshed from the sensitivity
+    // at this predicted state: at every step that evaluates it for the acceleration readings,
+    // else every n-th reading step.
+    const bool linearised = dynamicTransition_ || !quasiStaticColumns_.empty();
+    const bool refresh =
+        linearised && (dynamicAcceleration_ || ++readingStepsSinceSensitivity_ >= sensitivityRefresh_ ||
+                       (!quasiStaticColumns_.empty() && quasiStatic_.size() == 0));
+    if (dynamicAcceleration_ || refresh) sensitivity_.compute(state_.q, state_.qp, state_.t, derivatives_->R());
+    if (refresh) {
+      if (dynamicTransition_) buildTransition();
+      if (!quasiStaticColumns_.empty()) buildQuasiStaticResponse();
+      readingStepsSinceSensitivity_ = 0;
     }
     if (dynamicAcceleration_) {
       Hfull_.leftCols(f).noalias() += hzpp_ * sensitivity_.byPosition();
@@ -345,6 +394,15 @@ void ErrorEkf::step(const Measurement& measurement) {
       const int j = estimated_[static_cast<std::size_t>(k)];
       dxFull_[j] = dx_[k];
       dxFull_[f + j] = dx_[e + k];
+    }
+    // The excluded DOFs' quasi-static response to the corrections of the quasi-static DOFs.
+    for (Eigen::Index c = 0; c < quasiStatic_.cols(); ++c) {
+      const int k = quasiStaticColumns_[static_cast<std::size_t>(c)];
+      for (Eigen::Index a = 0; a < quasiStatic_.rows(); ++a) {
+        const int j = excludedDofs_[static_cast<std::size_t>(a)];
+        dxFull_[j] += quasiStatic_(a, c) * dx_[k];
+        dxFull_[f + j] += quasiStatic_(a, c) * dx_[e + k];
+      }
     }
   } else {
     dxFull_ = dx_;

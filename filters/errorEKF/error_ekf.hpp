@@ -31,9 +31,13 @@
 /// discretised by the trapezoidal rule as ALI3-P integrates: F = (I − Δt/2·A)⁻¹(I + Δt/2·A).
 /// On a vehicle the chassis speed and the wheel spins are tied by the tyres' slip stiffness
 /// (a mode of about a millisecond); with the kinematic F their errors are independent and each
-/// correction changes the slip, "dynamic" corrects them together), "transition_refresh_steps"
-/// (n ≥ 1, only with "dynamic": the linearisation is evaluated at every n-th step with readings,
-/// and at every step whose acceleration readings evaluate it anyway). init_var_z, init_var_zp
+/// correction changes the slip, "dynamic" corrects them together), "quasi_static_dofs" (names
+/// of estimated DOFs whose corrections also move the excluded DOFs to their quasi-static
+/// response, δz_E = −K̄_EE⁻¹ K̄_Ej δz_j and the same for δż, K̄ = RᵀKR: a vehicle moved in x, y
+/// by a GPS correction settles on the terrain under its new position instead of keeping its
+/// height, pitch and roll), "sensitivity_refresh_steps" (n ≥ 1, only with "transition":
+/// "dynamic" or "quasi_static_dofs": the linearisation they use is evaluated at every n-th step
+/// with readings, and at every step whose acceleration readings evaluate it anyway). init_var_z, init_var_zp
 /// and the two transition noises may be objects keyed by DOF name (NoiseParameters::PerDof).
 /// Supports FilterSetup::gateChi2.
 ///
@@ -84,6 +88,9 @@ public:
   /// The error-state transition F (2e×2e, layout()) the next prediction uses: [I Δt·I; 0 I]
   /// until a "dynamic" transition has been evaluated.
   const Eigen::MatrixXd& transition() const { return F_; }
+  /// "quasi_static_dofs": rows = excluded DOFs (in independentIndices() order), columns = the
+  /// quasi-static DOFs (in the order given): ∂z_E/∂z_j; empty until first evaluated.
+  const Eigen::MatrixXd& quasiStaticResponse() const { return quasiStatic_; }
 
 private:
   const Model* model_ = nullptr;
@@ -101,11 +108,17 @@ private:
   // "transition": "dynamic": F_ is rebuilt from sensitivity_ (see buildTransition).
   bool dynamicTransition_ = false;
   bool haveDynamicTransition_ = false;  // F_ holds a dynamic transition (else [I Δt·I; 0 I])
-  int transitionRefresh_ = 1;
-  int readingStepsSinceTransition_ = 0;
+  int sensitivityRefresh_ = 1;
+  int readingStepsSinceSensitivity_ = 0;
   Eigen::MatrixXd F_, transitionLhs_, transitionRhs_;
   Eigen::PartialPivLU<Eigen::MatrixXd> transitionLu_;
   void buildTransition();
+  // "quasi_static_dofs": positions in the error state's DOF block of the driving DOFs, the
+  // excluded DOFs (positions in independentIndices()), and −K̄_EE⁻¹K̄_Ej.
+  std::vector<int> quasiStaticColumns_, excludedDofs_;
+  Eigen::MatrixXd quasiStatic_, excludedStiffness_, drivingStiffness_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> excludedStiffnessLu_;
+  void buildQuasiStaticResponse();
   bool phaseTiming_ = false;
   PhaseTimes phases_;
   nlohmann::json resolved_;

@@ -110,9 +110,9 @@ TEST_CASE("errorEKF: excluded DOFs leave the error state and follow the dynamics
     // The transition's refresh paces the dynamic transition only.
     setup.parameters = {{"transition", "exact"}};
     CHECK_THROWS_WITH(bad.initialize(setup), Catch::Contains("\"kinematic\" or \"dynamic\""));
-    setup.parameters = {{"transition_refresh_steps", 2}};
-    CHECK_THROWS_WITH(bad.initialize(setup), Catch::Contains("transition_refresh_steps") && Catch::Contains("kinematic"));
-    setup.parameters = {{"transition", "dynamic"}, {"transition_refresh_steps", -3}};
+    setup.parameters = {{"sensitivity_refresh_steps", 2}};
+    CHECK_THROWS_WITH(bad.initialize(setup), Catch::Contains("sensitivity_refresh_steps") && Catch::Contains("quasi_static_dofs"));
+    setup.parameters = {{"transition", "dynamic"}, {"sensitivity_refresh_steps", -3}};
     CHECK_THROWS_WITH(bad.initialize(setup), Catch::Contains("integer ≥ 1, got -3"));
   }
 }
@@ -192,7 +192,7 @@ TEST_CASE("errorEKF: on the four-bar, whose only force is gravity, the dynamic t
   // the same estimates up to the round-off of the full F P Fᵀ product against the block formula.
   testing::Protocol protocol("fourbar", {{"gyroscope", {{"attach", "coupler"}}}}, 10, 2.0);
   const auto kinematic = protocol.run(make, {}, true);
-  const auto dynamic = protocol.run(make, {{"transition", "dynamic"}, {"transition_refresh_steps", 3}}, true);
+  const auto dynamic = protocol.run(make, {{"transition", "dynamic"}, {"sensitivity_refresh_steps", 3}}, true);
   REQUIRE_FALSE(dynamic.diverged);
   const double difference = (dynamic.q - kinematic.q).cwiseAbs().maxCoeff();
   INFO("largest difference of q over the 2 s: " << difference);
@@ -206,5 +206,5 @@ TEST_CASE("errorEKF: on the four-bar, whose only force is gravity, the dynamic t
   expected(0, 1) = setup.dt;
   CHECK((filter.transition() - expected).cwiseAbs().maxCoeff() < 1e-15);
   CHECK(filter.resolvedParameters().at("transition") == "dynamic");
-  CHECK(filter.resolvedParameters().at("transition_refresh_steps") == 1);
+  CHECK(filter.resolvedParameters().at("sensitivity_refresh_steps") == 1);
 }

@@ -271,7 +271,7 @@ TEST_CASE("errors: an errorEKF penalty that is not positive, or not for ALI3-P",
           {at, "parameters/penalty: expected no penalty with \"formulation\": \"matrixr\" (the penalty α is ALI3-P's), got one"});
 }
 
-TEST_CASE("errors: an errorEKF transition out of its choices, or a refresh without the dynamic one", "[runner][errors]") {
+TEST_CASE("errors: an errorEKF transition out of its choices, a refresh without a linearisation, quasi_static_dofs without excluded DOFs", "[runner][errors]") {
   const auto withParameters = [](const json& parameters) {
     json study = smallStudy();
     study["filters"][0]["parameters"] = parameters;
@@ -280,13 +280,18 @@ TEST_CASE("errors: an errorEKF transition out of its choices, or a refresh witho
   const std::string at = "bad.json: /filters/0/parameters: filter 'errorEKF' on sensor set 'gyro coupler': ";
   refused(withParameters({{"transition", "linear"}}),
           {at, "parameters/transition: expected \"kinematic\" or \"dynamic\", got \"linear\""});
-  refused(withParameters({{"transition_refresh_steps", 5}}),
-          {at, "parameters/transition_refresh_steps: expected no transition_refresh_steps with \"transition\": "
-               "\"kinematic\" (it paces the dynamic transition's linearisation), got one"});
-  refused(withParameters({{"transition", "dynamic"}, {"transition_refresh_steps", 0}}),
-          {at, "parameters/transition_refresh_steps: expected an integer ≥ 1, got 0"});
-  refused(withParameters({{"transition", "dynamic"}, {"transition_refresh_steps", 2.5}}),
-          {at, "parameters/transition_refresh_steps: expected an integer, got number 2.5"});
+  refused(withParameters({{"sensitivity_refresh_steps", 5}}),
+          {at, "parameters/sensitivity_refresh_steps: expected no sensitivity_refresh_steps without \"transition\": "
+               "\"dynamic\" or quasi_static_dofs (it paces their linearisation), got one"});
+  refused(withParameters({{"transition", "dynamic"}, {"sensitivity_refresh_steps", 0}}),
+          {at, "parameters/sensitivity_refresh_steps: expected an integer ≥ 1, got 0"});
+  refused(withParameters({{"transition", "dynamic"}, {"sensitivity_refresh_steps", 2.5}}),
+          {at, "parameters/sensitivity_refresh_steps: expected an integer, got number 2.5"});
+  refused(withParameters({{"quasi_static_dofs", {"theta"}}}),
+          {at, "parameters/quasi_static_dofs: expected excluded_dofs to move (the quasi-static response is that of the "
+               "excluded DOFs), got none"});
+  refused(withParameters({{"quasi_static_dofs", {"x1"}}}),
+          {at, "parameters/quasi_static_dofs/0: 'x1' is not an independent coordinate (DOF) of model 'fourbar'"});
 }
 
 TEST_CASE("errors: a gate_chi2 that is not positive, or on a filter without gates", "[runner][errors]") {

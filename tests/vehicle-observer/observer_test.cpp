@@ -133,7 +133,7 @@ TEST_CASE("vehicle observer: errorEKF on Hall + GPS estimates the heading and le
     // The tyres tie the lateral velocity to the heading (a heading error is a slip angle), and
     // the dynamic F carries that into P: a GPS velocity across the track then corrects the yaw.
     const auto plain = drive(0, 8.0, 1.0,
-                             {{"heading_velocity", nullptr}, {"transition", "dynamic"}, {"transition_refresh_steps", 5}});
+                             {{"heading_velocity", nullptr}, {"transition", "dynamic"}, {"sensitivity_refresh_steps", 5}});
     INFO("yaw " << plain.filter.at("yaw") << ", sideslip " << plain.filter.at("sideslip_rad"));
     CHECK(plain.filter.at("yaw") < r.uncorrected.at("yaw") / 3);
     CHECK(plain.filter.at("sideslip_rad") < sideslipU);
@@ -142,7 +142,7 @@ TEST_CASE("vehicle observer: errorEKF on Hall + GPS estimates the heading and le
 
 TEST_CASE("vehicle observer: with the dynamic transition the corrections keep the tyre slip",
           "[vehicle][observer][transition]") {
-  const auto dynamic = drive(0, 8.0, 1.0, {{"transition", "dynamic"}, {"transition_refresh_steps", 5}});
+  const auto dynamic = drive(0, 8.0, 1.0, {{"transition", "dynamic"}, {"sensitivity_refresh_steps", 5}});
   const auto kinematic = drive(0, 8.0, 1.0, nlohmann::json::object());  // the shipped config: the reference's F
   const auto& d = dynamic.filter;
   const auto& k = kinematic.filter;
@@ -159,6 +159,28 @@ TEST_CASE("vehicle observer: with the dynamic transition the corrections keep th
   CHECK(d.at("sideslip_rad") < k.at("sideslip_rad"));
   // The position stays about as good (the GPS decides it): within 15 %.
   CHECK(d.at("horizontal_position") < 1.15 * k.at("horizontal_position"));
+}
+
+TEST_CASE("vehicle observer: with quasi_static_dofs the first GPS corrections no longer load the tyres",
+          "[vehicle][observer][quasi-static]") {
+  // The model starts 1 m off; the first GPS corrections move it by decimetres over the sloped
+  // mesh. Held at their height, pitch and roll, the tyres take the terrain's change under them.
+  const nlohmann::json hold = {{"quasi_static_dofs", nullptr}, {"sensitivity_refresh_steps", nullptr}};
+  for (int set : {0, 1}) {
+    const auto held = drive(set, 1.0, 0.0, hold);
+    const auto followed = drive(set, 1.0, 0.0, nlohmann::json::object());  // the shipped x, y
+    const double loadHeld = meanOf(held.filter, "tyre_load_"), loadFollowed = meanOf(followed.filter, "tyre_load_");
+    const double travelHeld = meanOf(held.filter, "suspension_"), travelFollowed = meanOf(followed.filter, "suspension_");
+    INFO("sensor set " << set << ", first second: tyre load " << loadFollowed << " N (held: " << loadHeld
+                       << "), travel " << travelFollowed << " m (" << travelHeld << "), horizontal "
+                       << followed.filter.at("horizontal_position") << " m (" << held.filter.at("horizontal_position")
+                       << ")");
+    // Measured: 342 -> 224 N on Hall + GPS, 287 -> 155 N with the IMU; the rest of the first
+    // second's load error comes with the velocity and heading corrections.
+    CHECK(loadFollowed < 0.75 * loadHeld);
+    CHECK(travelFollowed < travelHeld);
+    CHECK(followed.filter.at("horizontal_position") < 1.05 * held.filter.at("horizontal_position"));
+  }
 }
 
 TEST_CASE("vehicle observer: with the accelerometer's Jacobian through the dynamics the IMU helps",
@@ -243,6 +265,9 @@ TEST_CASE("vehicle observer: errorEKF's vehicle options refuse bad values, namin
   refuses({{"heading_velocity", {{"angle", "yaw"}, {"velocity", {"x", "y"}}, {"frame", "body"}}}},
           "heading_velocity/frame: unknown key");
   refuses({{"transition_noise_zpp", {{"yaww", 1e-5}}}}, "did you mean 'yaw'?");
+  refuses({{"quasi_static_dofs", {"x", "z"}}}, "quasi_static_dofs/1: expected an estimated DOF (not in excluded_dofs), got 'z'");
+  refuses({{"quasi_static_dofs", {"xx"}}}, "quasi_static_dofs/0");
+  refuses({{"quasi_static_dofs", "x"}}, "quasi_static_dofs: expected an array of coordinate names");
   // The shipped parameters are accepted and read back.
   setup.parameters = shipped;
   auto filter = factory.filter(0);

@@ -1,6 +1,7 @@
-// errorEKF's "transition": "dynamic" on the vehicle: its F against finite differences of one
-// ALI3-P step of the filter's model (the map the error actually goes through). What it buys on
-// the drive is in observer_test.cpp.
+// errorEKF's options built on the linearised dynamics, on the vehicle: the "dynamic" transition
+// against finite differences of one ALI3-P step of the filter's model (the map the error
+// actually goes through), and the quasi-static response of the excluded DOFs against the tyre
+// loads it is meant to keep. What they buy on the drive is in observer_test.cpp.
 #include <cmath>
 
 #include <catch2/catch.hpp>
@@ -13,6 +14,7 @@
 #include "mbobs/runner/experiment.hpp"
 #include "mbobs/runner/grid.hpp"
 #include "mbobs/runner/instantiate.hpp"
+#include "mbobs/model.hpp"
 
 namespace {
 using mbobs::runner::StudyFactory;
@@ -57,29 +59,57 @@ void perturbed(mbobs::Kinematics& kinematics, const mbobs::Model& model, const m
   qp.resize(q.size());
   kinematics.solveVelocity(zp, qp);
 }
+
+// errorEKF of the shipped car-park study (class, not plugin, for its accessors) on Hall + GPS
+// with its parameters changed by `changes` (null removes a key), 100 steps (0.4 s, at 4 m/s) in.
+struct SteppedFilter {
+  mbobs::runner::Experiment experiment;
+  std::unique_ptr<StudyFactory> factory;
+  std::unique_ptr<mbobs::Model> model;
+  mbobs::SensorSet sensors;
+  std::vector<mbobs::Measurement> readings;
+  mbobs::filters::ErrorEkf filter;
+
+  explicit SteppedFilter(const nlohmann::json& changes) {
+    experiment = mbobs::runner::readExperimentFile(std::string(MBOBS_TEST_SOURCE_DIR) + "/configs/vehicle-parking-lot.json");
+    experiment.duration = 0.5;
+    auto& parameters = experiment.filters[0].parameters;
+    for (auto it = changes.begin(); it != changes.end(); ++it) {
+      if (it.value().is_null())
+        parameters.erase(it.key());
+      else
+        parameters[it.key()] = it.value();
+    }
+    factory = std::make_unique<StudyFactory>(experiment, false);
+    const auto truth = factory->truthModel();
+    model = factory->filterModel(0);
+    const auto g = mbobs::simulateGroundTruth(*truth, *model, experiment.duration, experiment.dt,
+                                              experiment.truthFormulation);
+    readings = mbobs::synthesizeMeasurements(factory->sensors(*truth, 0, StudyFactory::Side::truth), g,
+                                             mbobs::runner::repetitionSeed(experiment.seed, 0));
+    sensors = factory->sensors(*model, 0, StudyFactory::Side::filter);
+    filter.initialize(factory->filterSetup(*model, sensors, 0, 0));
+    for (std::size_t i = 0; i < 100; ++i) filter.step(readings[i]);
+  }
+};
 }  // namespace
 
 TEST_CASE("vehicle observer: the dynamic transition is the linearised ALI3-P step",
           "[vehicle][observer][transition]") {
-  auto e = mbobs::runner::readExperimentFile(std::string(MBOBS_TEST_SOURCE_DIR) + "/configs/vehicle-parking-lot.json");
-  e.duration = 0.5;
-  auto& parameters = e.filters[0].parameters;
-  parameters["transition"] = "dynamic";
-  parameters["transition_refresh_steps"] = 1;
   // The shipped list leaves x and y out of ∂z̈/∂z (they reach the forces only through the terrain
   // under the tyres); here the whole linearisation is compared, and the list's effect below.
-  const auto kinematicOnly = parameters.at("acceleration_kinematic_dofs");
-  parameters["acceleration_kinematic_dofs"] = nlohmann::json::array();
-  StudyFactory factory(e, false);
-  const auto truth = factory.truthModel();
-  const auto bad = factory.filterModel(0);
-  const auto g = mbobs::simulateGroundTruth(*truth, *bad, e.duration, e.dt, e.truthFormulation);
-  const auto readings = mbobs::synthesizeMeasurements(factory.sensors(*truth, 0, StudyFactory::Side::truth), g,
-                                                      mbobs::runner::repetitionSeed(e.seed, 0));
-  const auto sensors = factory.sensors(*bad, 0, StudyFactory::Side::filter);
-  mbobs::filters::ErrorEkf filter;
-  filter.initialize(factory.filterSetup(*bad, sensors, 0, 0));
-  for (std::size_t i = 0; i < 100; ++i) filter.step(readings[i]);  // 0.4 s in, at 4 m/s
+  const auto kinematicOnly = mbobs::runner::readExperimentFile(std::string(MBOBS_TEST_SOURCE_DIR) +
+                                                               "/configs/vehicle-parking-lot.json")
+                                 .filters[0]
+                                 .parameters.at("acceleration_kinematic_dofs");
+  // The same corrections as the reference's (no quasi-static response).
+  SteppedFilter run({{"transition", "dynamic"},
+                     {"sensitivity_refresh_steps", 1},
+                     {"quasi_static_dofs", nullptr},
+                     {"acceleration_kinematic_dofs", nlohmann::json::array()}});
+  const auto& filter = run.filter;
+  const auto& bad = run.model;
+  const auto& e = run.experiment;
 
   // Central differences of the step map over the estimated DOFs, in the filter's layout.
   const auto layout = filter.layout();
@@ -127,11 +157,11 @@ TEST_CASE("vehicle observer: the dynamic transition is the linearised ALI3-P ste
 
   SECTION("acceleration_kinematic_dofs have no position column in the velocity rows") {
     REQUIRE(kinematicOnly.size() == 2);
-    auto listed = factory.filterSetup(*bad, sensors, 0, 0);
+    auto listed = run.factory->filterSetup(*bad, run.sensors, 0, 0);
     listed.parameters["acceleration_kinematic_dofs"] = kinematicOnly;
     mbobs::filters::ErrorEkf withList;
     withList.initialize(listed);
-    for (std::size_t i = 0; i < 5; ++i) withList.step(readings[i]);
+    for (std::size_t i = 0; i < 5; ++i) withList.step(run.readings[i]);
     for (const auto& name : kinematicOnly) {
       const int dof = bad->coordinateIndex(name.get<std::string>());
       int position = -1;  // of the DOF in independentIndices()
@@ -143,4 +173,54 @@ TEST_CASE("vehicle observer: the dynamic transition is the linearised ALI3-P ste
       CHECK(differenced.col(column).bottomRows(ne).norm() > 1.0);  // what the list leaves out
     }
   }
+}
+
+TEST_CASE("vehicle observer: with quasi_static_dofs a correction of x, y keeps the tyre loads",
+          "[vehicle][observer][quasi-static]") {
+  SteppedFilter run({{"quasi_static_dofs", {"x", "y"}}, {"sensitivity_refresh_steps", 1}});
+  const auto& filter = run.filter;
+  const auto& bad = run.model;
+  const Eigen::MatrixXd response = filter.quasiStaticResponse();
+  const int f = bad->dofCount();
+  const auto layout = filter.layout();
+  std::vector<int> excluded;  // positions in independentIndices(), the response's rows
+  for (int j = 0; j < f; ++j)
+    if (layout.position[static_cast<std::size_t>(j)] < 0) excluded.push_back(j);
+  REQUIRE(response.rows() == static_cast<Eigen::Index>(excluded.size()));
+  REQUIRE(response.cols() == 2);
+
+  // The car moved 5 cm along x at the estimate: with z, pitch, roll and the travels held, and
+  // with them moved by the response. Tyre loads from the model's outputs.
+  const auto names = bad->outputNames();
+  std::vector<Eigen::Index> loads;
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (names[k].rfind("tyre_load_", 0) == 0) loads.push_back(static_cast<Eigen::Index>(k));
+  REQUIRE(loads.size() == 4);
+  const mbobs::State base = filter.estimate();
+  mbobs::Kinematics kinematics(*bad);
+  const auto& ind = bad->independentIndices();
+  const auto tyreLoads = [&](double dx, bool follow) {
+    Eigen::VectorXd q = base.q, qp(base.q.size()), zp(f), y(static_cast<Eigen::Index>(names.size()));
+    mbobs::gather(base.qp, ind, zp);
+    q[bad->coordinateIndex("x")] += dx;
+    if (follow)
+      for (std::size_t a = 0; a < excluded.size(); ++a)
+        q[ind[static_cast<std::size_t>(excluded[a])]] += response(static_cast<Eigen::Index>(a), 0) * dx;
+    kinematics.setTime(base.t);
+    REQUIRE(kinematics.solvePosition(q, false).converged);
+    kinematics.solveVelocity(zp, qp);
+    bad->outputs(q, qp, base.qpp, base.t, y);
+    Eigen::VectorXd out(4);
+    for (std::size_t k = 0; k < 4; ++k) out[static_cast<Eigen::Index>(k)] = y[loads[k]];
+    return out;
+  };
+  const Eigen::VectorXd before = tyreLoads(0.0, false);
+  const double held = (tyreLoads(0.05, false) - before).cwiseAbs().maxCoeff();
+  const double followed = (tyreLoads(0.05, true) - before).cwiseAbs().maxCoeff();
+  INFO("largest tyre-load change for a 5 cm move in x: z, pitch, roll, travels held " << held << " N, moved by "
+                                                                                     << "the response " << followed << " N");
+  // On the car park's 1-2 % slope a 5 cm move changes the ground height under the tyres by about
+  // a millimetre, ~100 N at 160 kN/m; the response removes that to first order.
+  CHECK(held > 20.0);
+  CHECK(followed < 0.1 * held);
 }
