@@ -53,7 +53,7 @@ void WheelEncoder::measure(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef q
                            VectorRef y) const {
   checkStateSizes(name_, n_, q, qp, qpp);
   checkOutputSize(name_, 1, y);
-  y[0] = q[index_];
+  y[0] = q[index_] - 0.5 * quantum_;  // the mean of the rounded-down count (header)
 }
 
 void WheelEncoder::jacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp,
@@ -69,7 +69,7 @@ void WheelEncoder::jacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef
 void WheelEncoder::finishReading(VectorRef y,
                                  Eigen::Ref<Eigen::Array<bool, Eigen::Dynamic, 1>>) const {
   checkOutputSize(name_, 1, y);
-  y[0] = std::floor(y[0] / quantum_) * quantum_;
+  y[0] = std::floor((y[0] + 0.5 * quantum_) / quantum_) * quantum_;
 }
 
 }  // namespace mbobs::sensors

@@ -183,6 +183,29 @@ TEST_CASE("vehicle observer: with quasi_static_dofs the first GPS corrections no
   }
 }
 
+TEST_CASE("vehicle observer: errorEKF's covariance is within a few times the true error (NEES)",
+          "[vehicle][observer][consistency]") {
+  auto e = mbobs::runner::readExperimentFile(std::string(MBOBS_TEST_SOURCE_DIR) + "/configs/vehicle-parking-lot.json");
+  e.duration = 8.0;
+  StudyFactory factory(e, false);
+  const auto truth = factory.truthModel();
+  const auto bad = factory.filterModel(0);
+  const auto g = mbobs::simulateGroundTruth(*truth, *bad, e.duration, e.dt, e.truthFormulation);
+  for (int set : {0, 1}) {
+    const auto readings = mbobs::synthesizeMeasurements(factory.sensors(*truth, set, StudyFactory::Side::truth), g,
+                                                        mbobs::runner::repetitionSeed(e.seed, 0));
+    const auto sensors = factory.sensors(*bad, set, StudyFactory::Side::filter);
+    const auto r = mbobs::runEstimation([&] { return factory.filter(0); }, factory.filterSetup(*bad, sensors, 0, set), g,
+                                        readings, mbobs::EstimationOptions{});
+    INFO("sensor set " << set << ": mean NEES " << r.neesMean << " over " << r.neesDimension << " quantities");
+    REQUIRE_FALSE(r.diverged);
+    REQUIRE(r.neesDimension == 14);
+    // A consistent filter gives about the dimension. With the Hall sensors' h = θ (the
+    // readings are half a pulse below it on average) the wheel angles alone gave about 700.
+    CHECK(r.neesMean < 4.0 * r.neesDimension);
+  }
+}
+
 TEST_CASE("vehicle observer: with the accelerometer's Jacobian through the dynamics the IMU helps",
           "[vehicle][observer][imu]") {
   const auto hall = drive(0, 8.0, 1.0, nlohmann::json::object());

@@ -278,10 +278,13 @@ TEST_CASE("wheel_encoder: the Hall pulse counter rounds down to whole pulses") {
   std::mt19937 rng(11);
   State st = randomState(rng);
   st.q[2] = 1.0;
-  CHECK(measure(encoder, st)[0] == 1.0);  // h is the coordinate itself
+  // h is the mean reading, half a pulse below the coordinate.
+  CHECK(measure(encoder, st)[0] == Approx(1.0 - quantum / 2).epsilon(1e-15));
+  // The device's count of a wheel at `angle`: h, then the quantization.
   const auto count = [&](double angle) {
     Eigen::VectorXd y(1);
-    y[0] = angle;
+    st.q[2] = angle;
+    y[0] = measure(encoder, st)[0];
     Availability available = Availability::Constant(1, true);
     encoder.finishReading(y, available);
     CHECK(available[0]);
