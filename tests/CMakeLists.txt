@@ -23,6 +23,12 @@ foreach(area_dir ${test_areas})
     add_executable(test_${area} ${area_sources})
     target_link_libraries(test_${area} PRIVATE mbobs_test_main mbobs_core mbobs_warnings)
     target_include_directories(test_${area} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    # Unity batches of up to 16 sources: the headers every test includes (Catch2, Eigen, the
+    # core interfaces) are compiled once per batch, about half the CPU of one object per source
+    # (a cold Release build: test_runner 24 against 56 CPU s, test_vehicle 23 against 55).
+    # Changing a test source recompiles its batch, at most its area's binary. So names
+    # local to a test source (anonymous namespace) must differ between the sources of one area.
+    set_target_properties(test_${area} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
     set(MBOBS_TEST_TARGET test_${area})
     include(${area_dir}/link.cmake)
     catch_discover_tests(test_${area} TEST_PREFIX "${area}: "

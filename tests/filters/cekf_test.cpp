@@ -14,9 +14,9 @@
 
 namespace {
 
-std::unique_ptr<mbobs::Filter> make() { return std::make_unique<mbobs::filters::Cekf>(); }
+std::unique_ptr<mbobs::Filter> makeCekf() { return std::make_unique<mbobs::filters::Cekf>(); }
 
-void print(const std::string& label, const mbobs::EstimationResult& r) {
+void printCekf(const std::string& label, const mbobs::EstimationResult& r) {
   WARN("CEKF " << label << ": RMSE z " << r.filter.meanPosition() << " zp "
                << r.filter.meanVelocity() << " zpp " << r.filter.meanAcceleration()
                << " | uncorrected z " << r.uncorrected.meanPosition() << " | "
@@ -35,7 +35,7 @@ mbobs::EstimationResult timed(testing::Protocol& p, const nlohmann::json& parame
   setup.parameters = parameters;
   mbobs::EstimationOptions options;
   options.timingRepetitions = repetitions;
-  return mbobs::runEstimation(make, setup, p.groundTruth, p.measurements, options);
+  return mbobs::runEstimation(makeCekf, setup, p.groundTruth, p.measurements, options);
 }
 
 bool works(const mbobs::EstimationResult& r) {
@@ -69,7 +69,7 @@ const nlohmann::json fiveBarGyroTuning = {{"init_var_z", deg5squared}, {"init_va
 TEST_CASE("CEKF: four-bar, coupler gyroscope, demo tuning", "[filters][CEKF]") {
   testing::Protocol p("fourbar", fourBarGyro);
   const auto r = timed(p, nlohmann::json::object());
-  print("four-bar coupler gyro (seed 10)", r);
+  printCekf("four-bar coupler gyro (seed 10)", r);
   CHECK(works(r));
   CHECK(r.health.notPositiveDefinite == 0);
   CHECK(r.health.nonConvergedIterations == 0);
@@ -80,7 +80,7 @@ TEST_CASE("CEKF: five-bar, crank encoders", "[filters][CEKF]") {
   testing::Protocol p("fivebar", fiveBarEncoders);
   SECTION("demo tuning fails, as in the reference (spec §10.3, §9 #33)") {
     const auto r = timed(p, nlohmann::json::object());
-    print("five-bar crank encoders, demo tuning", r);
+    printCekf("five-bar crank encoders, demo tuning", r);
     // The estimate stays finite and P positive definite, but the z̈ PSD 0.0916 (the value the
     // demo pairs with gyros) makes the gain far too small to follow the wrong-gravity model.
     CHECK_FALSE(r.diverged);
@@ -89,7 +89,7 @@ TEST_CASE("CEKF: five-bar, crank encoders", "[filters][CEKF]") {
   }
   SECTION("documented tuning works") {
     const auto r = timed(p, fiveBarEncoderTuning);
-    print("five-bar crank encoders, tuned " + fiveBarEncoderTuning.dump(), r);
+    printCekf("five-bar crank encoders, tuned " + fiveBarEncoderTuning.dump(), r);
     CHECK(works(r));
     CHECK(r.health.notPositiveDefinite == 0);
     CHECK(r.health.nonConvergedIterations == 0);
@@ -107,23 +107,23 @@ TEST_CASE("CEKF: five-bar, coupler gyroscopes", "[filters][CEKF]") {
     WARN("CEKF five-bar coupler gyros, demo tuning: smallest eigenvalue of P after step 1 = "
          << smallest << " (reference Octave run: -0.00119)");
     CHECK(smallest == Approx(-0.00119).margin(1e-5));
-    const auto r = p.run(make);
-    print("five-bar coupler gyros, demo tuning", r);
+    const auto r = p.run(makeCekf);
+    printCekf("five-bar coupler gyros, demo tuning", r);
     CHECK((r.diverged || !works(r)));
   }
   SECTION("documented tuning works") {
     const auto r = timed(p, fiveBarGyroTuning);
-    print("five-bar coupler gyros, tuned " + fiveBarGyroTuning.dump(), r);
+    printCekf("five-bar coupler gyros, tuned " + fiveBarGyroTuning.dump(), r);
     CHECK(works(r));
     CHECK(r.health.notPositiveDefinite == 0);
   }
   SECTION("demo tuning with the Riccati step split in substeps works too") {
-    const auto r = p.run(make, {{"riccati_substeps", 2}});
-    print("five-bar coupler gyros, demo tuning, riccati_substeps 2", r);
+    const auto r = p.run(makeCekf, {{"riccati_substeps", 2}});
+    printCekf("five-bar coupler gyros, demo tuning, riccati_substeps 2", r);
     CHECK(works(r));
     const auto consistent =
-        p.run(make, {{"init_var_z", deg5squared}, {"transition_noise_zpp", 1.0}, {"riccati_substeps", 10}});
-    print("five-bar coupler gyros, transition_noise_zpp 1, riccati_substeps 10", consistent);
+        p.run(makeCekf, {{"init_var_z", deg5squared}, {"transition_noise_zpp", 1.0}, {"riccati_substeps", 10}});
+    printCekf("five-bar coupler gyros, transition_noise_zpp 1, riccati_substeps 10", consistent);
     CHECK(works(consistent));
     CHECK(consistent.health.notPositiveDefinite == 0);
   }
@@ -136,7 +136,7 @@ TEST_CASE("CEKF: four-bar coupler gyroscope against the spec §10.3 table, seeds
   double mean[3] = {0.0, 0.0, 0.0};
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     testing::Protocol p("fourbar", fourBarGyro, seed);
-    const auto r = p.run(make);
+    const auto r = p.run(makeCekf);
     REQUIRE_FALSE(r.diverged);
     mean[0] += r.filter.meanPosition() / 5.0;
     mean[1] += r.filter.meanVelocity() / 5.0;
@@ -152,16 +152,16 @@ TEST_CASE("CEKF: four-bar coupler gyroscope against the spec §10.3 table, seeds
 
 TEST_CASE("CEKF: the same seed gives bit-identical estimates", "[filters][CEKF]") {
   testing::Protocol four("fourbar", fourBarGyro);
-  const auto a = four.run(make, nlohmann::json::object(), true);
-  const auto b = four.run(make, nlohmann::json::object(), true);
+  const auto a = four.run(makeCekf, nlohmann::json::object(), true);
+  const auto b = four.run(makeCekf, nlohmann::json::object(), true);
   REQUIRE(a.q.rows() == 2001);
   CHECK(a.q == b.q);
   CHECK(a.qp == b.qp);
   CHECK(a.qpp == b.qpp);
   CHECK(a.positionStd.bottomRows(2000) == b.positionStd.bottomRows(2000));  // row 0 is NaN
   testing::Protocol five("fivebar", fiveBarEncoders);
-  const auto c = five.run(make, fiveBarEncoderTuning, true);
-  const auto d = five.run(make, fiveBarEncoderTuning, true);
+  const auto c = five.run(makeCekf, fiveBarEncoderTuning, true);
+  const auto d = five.run(makeCekf, fiveBarEncoderTuning, true);
   CHECK(c.q == d.q);
   CHECK(c.qp == d.qp);
   CHECK(c.qpp == d.qpp);
@@ -170,17 +170,17 @@ TEST_CASE("CEKF: the same seed gives bit-identical estimates", "[filters][CEKF]"
 TEST_CASE("CEKF: f21_exact_coupling", "[filters][CEKF]") {
   SECTION("one DOF: the reference F21 is already exact, results agree to round-off") {
     testing::Protocol p("fourbar", fourBarGyro);
-    const auto reference = p.run(make, nlohmann::json::object(), true);
-    const auto exact = p.run(make, {{"f21_exact_coupling", true}}, true);
+    const auto reference = p.run(makeCekf, nlohmann::json::object(), true);
+    const auto exact = p.run(makeCekf, {{"f21_exact_coupling", true}}, true);
     CHECK(maxDifference(reference, exact) < 1e-8);
   }
   SECTION("two DOFs: the coupled term changes the estimate") {
     testing::Protocol p("fivebar", fiveBarEncoders);
     auto parameters = fiveBarEncoderTuning;
-    const auto reference = p.run(make, parameters, true);
+    const auto reference = p.run(makeCekf, parameters, true);
     parameters["f21_exact_coupling"] = true;
-    const auto exact = p.run(make, parameters, true);
-    print("five-bar crank encoders, tuned, f21_exact_coupling", exact);
+    const auto exact = p.run(makeCekf, parameters, true);
+    printCekf("five-bar crank encoders, tuned, f21_exact_coupling", exact);
     CHECK(maxDifference(reference, exact) > 1e-6);
     CHECK(works(exact));
   }
@@ -209,11 +209,11 @@ TEST_CASE("CEKF: readings missing at some steps (multirate)", "[filters][CEKF]")
   REQUIRE(p.measurements[3].any());
   // With the four-bar demo tuning P grows by Δt·0.733 per step without a reading, and the next
   // reading's explicit-Euler Riccati step then overshoots: the reference scheme diverges.
-  const auto reference = p.run(make);
-  print("four-bar coupler gyro every 20 ms, demo tuning", reference);
+  const auto reference = p.run(makeCekf);
+  printCekf("four-bar coupler gyro every 20 ms, demo tuning", reference);
   CHECK_FALSE(works(reference));
-  const auto substeps = p.run(make, {{"riccati_substeps", 20}});
-  print("four-bar coupler gyro every 20 ms, riccati_substeps 20", substeps);
+  const auto substeps = p.run(makeCekf, {{"riccati_substeps", 20}});
+  printCekf("four-bar coupler gyro every 20 ms, riccati_substeps 20", substeps);
   CHECK(works(substeps));
   CHECK(substeps.health.updates == 500);
   // No reading at all: the filter is the bare model integrated with the trapezoidal rule.

@@ -8,7 +8,7 @@ namespace {
 
 std::unique_ptr<mbobs::Filter> makeDekf() { return std::make_unique<mbobs::filters::Dekf>(); }
 
-void report(const std::string& label, const mbobs::EstimationResult& r) {
+void reportDekf(const std::string& label, const mbobs::EstimationResult& r) {
   WARN("DEKF " << label << ": RMSE z " << r.filter.meanPosition() << " zp " << r.filter.meanVelocity()
                << " zpp " << r.filter.meanAcceleration() << " | uncorrected z "
                << r.uncorrected.meanPosition() << " | " << r.microsecondsPerStep << " us/step"
@@ -20,22 +20,18 @@ void report(const std::string& label, const mbobs::EstimationResult& r) {
 }
 
 /// The protocol's run with the median time of `repetitions` runs (accuracy from the first).
-mbobs::EstimationResult runTimed(const testing::Protocol& protocol, int repetitions = 3) {
+mbobs::EstimationResult runDekfTimed(const testing::Protocol& protocol, int repetitions = 3) {
   mbobs::EstimationOptions options;
   options.timingRepetitions = repetitions;
   return mbobs::runEstimation(makeDekf, protocol.setup, protocol.groundTruth, protocol.measurements, options);
 }
 
-const std::vector<testing::SensorRequest> couplerGyro{{"gyroscope", {{"attach", "coupler"}}}};
-const std::vector<testing::SensorRequest> crankEncoders{{"encoder", {{"attach", "crank1"}}},
-                                                        {"encoder", {{"attach", "crank2"}}}};
-
 }  // namespace
 
 TEST_CASE("DEKF on the four-bar with a coupler gyroscope", "[filters][DEKF]") {
-  testing::Protocol protocol("fourbar", couplerGyro);
-  const auto r = runTimed(protocol);
-  report("four-bar coupler gyro, seed 10", r);
+  testing::Protocol protocol("fourbar", testing::kCouplerGyro);
+  const auto r = runDekfTimed(protocol);
+  reportDekf("four-bar coupler gyro, seed 10", r);
   CHECK_FALSE(r.diverged);
   CHECK(r.filter.meanPosition() < 0.1 * r.uncorrected.meanPosition());
   CHECK(r.health.updates == protocol.groundTruth.steps());
@@ -43,9 +39,9 @@ TEST_CASE("DEKF on the four-bar with a coupler gyroscope", "[filters][DEKF]") {
 }
 
 TEST_CASE("DEKF on the five-bar with encoders on both cranks", "[filters][DEKF]") {
-  testing::Protocol protocol("fivebar", crankEncoders);
-  const auto r = runTimed(protocol);
-  report("five-bar crank encoders, seed 10", r);
+  testing::Protocol protocol("fivebar", testing::kCrankEncoders);
+  const auto r = runDekfTimed(protocol);
+  reportDekf("five-bar crank encoders, seed 10", r);
   CHECK_FALSE(r.diverged);
   CHECK(r.filter.meanPosition() < 0.1 * r.uncorrected.meanPosition());
   CHECK(r.health.notPositiveDefinite == 0);
@@ -57,7 +53,7 @@ TEST_CASE("DEKF four-bar coupler gyro: mean over seeds 1..5 matches spec §10.3 
   const double reference[3] = {0.0469348, 0.0672307, 0.499460};
   double mean[3] = {0.0, 0.0, 0.0};
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    testing::Protocol protocol("fourbar", couplerGyro, seed);
+    testing::Protocol protocol("fourbar", testing::kCouplerGyro, seed);
     const auto r = protocol.run(makeDekf);
     REQUIRE_FALSE(r.diverged);
     mean[0] += r.filter.meanPosition() / 5.0;
@@ -75,7 +71,7 @@ TEST_CASE("DEKF four-bar coupler gyro: mean over seeds 1..5 matches spec §10.3 
 
 TEST_CASE("DEKF: the same seed gives bit-identical estimates", "[filters][DEKF]") {
   for (const auto& [model, sensors] :
-       {std::pair{std::string("fourbar"), couplerGyro}, std::pair{std::string("fivebar"), crankEncoders}}) {
+       {std::pair{std::string("fourbar"), testing::kCouplerGyro}, std::pair{std::string("fivebar"), testing::kCrankEncoders}}) {
     testing::Protocol first(model, sensors, 3);
     testing::Protocol second(model, sensors, 3);
     const auto a = first.run(makeDekf, nlohmann::json::object(), true);
@@ -92,7 +88,7 @@ TEST_CASE("DEKF: the same seed gives bit-identical estimates", "[filters][DEKF]"
 }
 
 TEST_CASE("DEKF: parameters are read strictly and take effect", "[filters][DEKF]") {
-  testing::Protocol protocol("fourbar", couplerGyro, 10, 1.0);
+  testing::Protocol protocol("fourbar", testing::kCouplerGyro, 10, 1.0);
   CHECK_THROWS_AS(protocol.run(makeDekf, {{"transition_noise_zpp", 0.1}, {"alpha", 1e-3}}),
                   mbobs::InputError);
   CHECK_THROWS_AS(protocol.run(makeDekf, {{"init_var_z", -1.0}}), mbobs::InputError);
@@ -111,12 +107,12 @@ TEST_CASE("DEKF: parameters are read strictly and take effect", "[filters][DEKF]
 }
 
 TEST_CASE("DEKF: steps without readings only predict (multirate)", "[filters][DEKF]") {
-  testing::Protocol protocol("fourbar", couplerGyro, 10, 2.0);
+  testing::Protocol protocol("fourbar", testing::kCouplerGyro, 10, 2.0);
   // Keep a reading every 4th step only.
   for (std::size_t i = 0; i < protocol.measurements.size(); ++i)
     if ((i + 1) % 4 != 0) protocol.measurements[i].available.setConstant(false);
   const auto r = protocol.run(makeDekf);
-  report("four-bar coupler gyro, reading every 4th step, 2 s", r);
+  reportDekf("four-bar coupler gyro, reading every 4th step, 2 s", r);
   CHECK_FALSE(r.diverged);
   CHECK(r.health.updates == static_cast<long>(protocol.measurements.size() / 4));
   CHECK(r.filter.meanPosition() < r.uncorrected.meanPosition());
@@ -130,7 +126,7 @@ TEST_CASE("DEKF on the five-bar with gyroscopes on both couplers fails, as in th
   testing::Protocol protocol("fivebar", {{"gyroscope", {{"attach", "coupler1"}}},
                                          {"gyroscope", {{"attach", "coupler2"}}}});
   const auto r = protocol.run(makeDekf);
-  report("five-bar coupler gyros (reference fails too)", r);
+  reportDekf("five-bar coupler gyros (reference fails too)", r);
   CHECK(r.filter.meanPosition() > r.uncorrected.meanPosition());
   CHECK(r.neesMean > 1e4);
 }

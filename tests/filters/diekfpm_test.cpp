@@ -10,76 +10,31 @@
 #include "mbobs/error.hpp"
 #include "protocol.hpp"
 #include "diekf_pm.hpp"
-#ifdef HAVE_MBOBS_MODEL_FIVEBAR
-#include "fivebar.hpp"
-#endif
 
 namespace {
 
 std::unique_ptr<mbobs::Filter> makeDiekf() { return std::make_unique<mbobs::filters::DiekfPm>(); }
 
-const std::vector<testing::SensorRequest> kCouplerGyro{{"gyroscope", {{"attach", "coupler"}}}};
-const std::vector<testing::SensorRequest> kCrankEncoders{{"encoder", {{"attach", "crank1"}}},
-                                                         {"encoder", {{"attach", "crank2"}}}};
-const std::vector<testing::SensorRequest> kCouplerGyros{{"gyroscope", {{"attach", "coupler1"}}},
-                                                        {"gyroscope", {{"attach", "coupler2"}}}};
 // Spec §10.3, four-bar coupler gyroscope, DIEKF_pm (one Octave noise realisation).
-constexpr double kTableZ = 0.0424628, kTableZp = 0.0453192, kTableZpp = 0.471133;
-
-std::string describe(const std::string& label, const mbobs::EstimationResult& r) {
-  std::ostringstream s;
-  s << label << ": RMSE z " << r.filter.meanPosition() << " zp " << r.filter.meanVelocity() << " zpp "
-    << r.filter.meanAcceleration() << " | uncorrected z " << r.uncorrected.meanPosition() << " | "
-    << r.microsecondsPerStep << " us/step | npd " << r.health.notPositiveDefinite << " nonconv "
-    << r.health.nonConvergedIterations << " | NEES " << r.neesMean;
-  if (r.diverged) s << " | DIVERGED at step " << r.divergedAtStep << ": " << r.message;
-  return s.str();
-}
-
-mbobs::EstimationResult run(const testing::Protocol& protocol, const nlohmann::json& parameters,
-                            bool keepHistory = false, int repetitions = 1) {
-  auto setup = protocol.setup;
-  setup.parameters = parameters;
-  mbobs::EstimationOptions options;
-  options.keepHistory = keepHistory;
-  options.timingRepetitions = repetitions;
-  return mbobs::runEstimation(makeDiekf, setup, protocol.groundTruth, protocol.measurements, options);
-}
-
-bool tracks(const mbobs::EstimationResult& r) {
-  return !r.diverged && r.filter.meanPosition() < 0.1 * r.uncorrected.meanPosition();
-}
-
-// Stricter than tracks(): a run that loses track late can still be below a tenth of the
-// uncorrected model's error; 0.2 rad is five times the table's RMSE.
-bool keepsTrack(const mbobs::EstimationResult& r) { return !r.diverged && r.filter.meanPosition() < 0.2; }
-
-bool withinFactor2(double measured, double table) {
-  return measured > 0.5 * table && measured < 2.0 * table;
-}
-
-bool sameHistory(const mbobs::EstimationResult& a, const mbobs::EstimationResult& b) {
-  return a.q.rows() == b.q.rows() && (a.q.array() == b.q.array()).all() &&
-         (a.qp.array() == b.qp.array()).all() && (a.qpp.array() == b.qpp.array()).all();
-}
+constexpr double kDiekfTableZ = 0.0424628, kDiekfTableZp = 0.0453192, kDiekfTableZpp = 0.471133;
 
 }  // namespace
 
 TEST_CASE("DIEKFpm: four-bar with a coupler gyroscope (spec §10.3)", "[filters][DIEKFpm]") {
-  const testing::Protocol protocol("fourbar", kCouplerGyro);
-  const auto r = run(protocol, {}, false, 3);
-  WARN(describe("DIEKFpm fourbar coupler gyro, defaults", r));
-  CHECK(tracks(r));
+  const testing::Protocol protocol("fourbar", testing::kCouplerGyro);
+  const auto r = protocol.run(makeDiekf, {}, false, 3);
+  WARN(testing::describe("DIEKFpm fourbar coupler gyro, defaults", r));
+  CHECK(testing::tracks(r));
   CHECK(r.health.notPositiveDefinite == 0);
   CHECK(r.health.nonConvergedIterations == 0);
   CHECK(r.health.updates == 2000);
 }
 
 TEST_CASE("DIEKFpm: five-bar with encoders on both cranks", "[filters][DIEKFpm]") {
-  const testing::Protocol protocol("fivebar", kCrankEncoders);
-  const auto r = run(protocol, {}, false, 3);
-  WARN(describe("DIEKFpm fivebar crank encoders, defaults", r));
-  CHECK(tracks(r));
+  const testing::Protocol protocol("fivebar", testing::kCrankEncoders);
+  const auto r = protocol.run(makeDiekf, {}, false, 3);
+  WARN(testing::describe("DIEKFpm fivebar crank encoders, defaults", r));
+  CHECK(testing::tracks(r));
   CHECK(r.health.notPositiveDefinite == 0);
 }
 
@@ -87,94 +42,75 @@ TEST_CASE("DIEKFpm: four-bar coupler gyro, seeds 1..5 against spec §10.3", "[fi
   double z = 0, zp = 0, zpp = 0;
   std::ostringstream perSeed;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    const testing::Protocol protocol("fourbar", kCouplerGyro, seed);
-    const auto r = run(protocol, {});
+    const testing::Protocol protocol("fourbar", testing::kCouplerGyro, seed);
+    const auto r = protocol.run(makeDiekf, {});
     perSeed << " " << r.filter.meanPosition();
-    CHECK(keepsTrack(r));
+    CHECK(testing::keepsTrack(r));
     z += r.filter.meanPosition() / 5;
     zp += r.filter.meanVelocity() / 5;
     zpp += r.filter.meanAcceleration() / 5;
   }
   WARN("DIEKFpm defaults, seeds 1..5: z RMSE per seed" << perSeed.str() << "; means z " << z << " zp " << zp
-       << " zpp " << zpp << " (table " << kTableZ << " " << kTableZp << " " << kTableZpp << ")");
-  CHECK(withinFactor2(z, kTableZ));
-  CHECK(withinFactor2(zp, kTableZp));
-  CHECK(withinFactor2(zpp, kTableZpp));
+       << " zpp " << zpp << " (table " << kDiekfTableZ << " " << kDiekfTableZp << " " << kDiekfTableZpp << ")");
+  CHECK(testing::withinFactor2(z, kDiekfTableZ));
+  CHECK(testing::withinFactor2(zp, kDiekfTableZp));
+  CHECK(testing::withinFactor2(zpp, kDiekfTableZpp));
 }
 
 TEST_CASE("DIEKFpm: the same seed gives bit-identical estimates", "[filters][DIEKFpm]") {
-  const testing::Protocol protocol("fourbar", kCouplerGyro, 3, 3.0);
-  const auto a = run(protocol, {}, true);
-  const auto b = run(protocol, {}, true);
+  const testing::Protocol protocol("fourbar", testing::kCouplerGyro, 3, 3.0);
+  const auto a = protocol.run(makeDiekf, {}, true);
+  const auto b = protocol.run(makeDiekf, {}, true);
   REQUIRE(a.q.rows() == 601);
-  CHECK(sameHistory(a, b));
+  CHECK(testing::sameHistory(a, b));
 }
 
 TEST_CASE("DIEKFpm: multirate readings (coupler gyro every step, crank encoder every 4th)",
           "[filters][DIEKFpm]") {
   const testing::Protocol protocol(
       "fourbar", {{"gyroscope", {{"attach", "coupler"}}}, {"encoder", {{"attach", "crank"}, {"period_s", 0.02}}}});
-  const auto r = run(protocol, {});
-  WARN(describe("DIEKFpm fourbar gyro + encoder every 4th step, defaults", r));
-  CHECK(tracks(r));
+  const auto r = protocol.run(makeDiekf, {});
+  WARN(testing::describe("DIEKFpm fourbar gyro + encoder every 4th step, defaults", r));
+  CHECK(testing::tracks(r));
   CHECK(r.health.updates == 2000);
 }
 
 TEST_CASE("DIEKFpm: tangent-space dependent noise changes the result (it diverges)", "[filters][DIEKFpm]") {
-  const testing::Protocol protocol("fourbar", kCouplerGyro, 10, 1.0);
-  const auto diagonal = run(protocol, {}, true);
-  const auto tangent = run(protocol, {{"dependent_noise", "tangent"}}, true);
-  WARN(describe("DIEKFpm fourbar 1 s, dependent_noise tangent", tangent)
+  const testing::Protocol protocol("fourbar", testing::kCouplerGyro, 10, 1.0);
+  const auto diagonal = protocol.run(makeDiekf, {}, true);
+  const auto tangent = protocol.run(makeDiekf, {{"dependent_noise", "tangent"}}, true);
+  WARN(testing::describe("DIEKFpm fourbar 1 s, dependent_noise tangent", tangent)
        << " | z std at step 80: tangent "
        << (tangent.positionStd.rows() > 80 ? tangent.positionStd(80, 0) : std::nan(""))
        << ", diagonal " << diagonal.positionStd(80, 0));
-  CHECK_FALSE(sameHistory(diagonal, tangent));
+  CHECK_FALSE(testing::sameHistory(diagonal, tangent));
   // A different diagonal changes it too.
-  CHECK_FALSE(sameHistory(diagonal, run(protocol, {{"dependent_noise_variance", 0.1}}, true)));
+  CHECK_FALSE(testing::sameHistory(diagonal, protocol.run(makeDiekf, {{"dependent_noise_variance", 0.1}}, true)));
 }
 
 #ifdef HAVE_MBOBS_MODEL_FIVEBAR
-namespace {
-// The protocol's run, but on a filter model with the reference's Φq_times_qp_q bug (spec §1.4.2).
-mbobs::EstimationResult runOnBuggedFiveBar(const testing::Protocol& protocol,
-                                           const std::vector<testing::SensorRequest>& requests) {
-  mbobs::models::FiveBarParameters parameters;
-  parameters.referencePhiqTimesQpQBug = true;
-  const mbobs::models::FiveBar buggedTruth(parameters);
-  mbobs::ModelErrors errors;
-  errors.kinds = {mbobs::ModelErrors::Kind::gravity, mbobs::ModelErrors::Kind::initialPosition};
-  const auto bugged = buggedTruth.withErrors(errors);
-  mbobs::SensorSet sensors;
-  for (const auto& request : requests) sensors.add(testing::makeSensor(request, *bugged));
-  const auto setup = mbobs::makeFilterSetup(*bugged, sensors, Eigen::VectorXd::Ones(sensors.dimension()),
-                                            protocol.setup.dt, nlohmann::json::object());
-  mbobs::EstimationOptions options;
-  options.keepHistory = true;
-  return mbobs::runEstimation(makeDiekf, setup, protocol.groundTruth, protocol.measurements, options);
-}
-}  // namespace
 
 TEST_CASE("DIEKFpm: the five-bar model's reference Φq_times_qp_q bug changes the result",
           "[filters][DIEKFpm]") {
-  const testing::Protocol protocol("fivebar", kCrankEncoders);
-  const auto withBug = runOnBuggedFiveBar(protocol, kCrankEncoders);
-  const auto correct = run(protocol, {}, true);
-  WARN(describe("DIEKFpm fivebar crank encoders, model with the reference Phiq_times_qp_q bug", withBug));
-  CHECK_FALSE(sameHistory(withBug, correct));
+  const testing::Protocol protocol("fivebar", testing::kCrankEncoders);
+  const auto withBug = testing::runOnBuggedFiveBar(makeDiekf, protocol, testing::kCrankEncoders);
+  const auto correct = protocol.run(makeDiekf, {}, true);
+  WARN(testing::describe("DIEKFpm fivebar crank encoders, model with the reference Phiq_times_qp_q bug", withBug));
+  CHECK_FALSE(testing::sameHistory(withBug, correct));
   CHECK(withBug.filter.meanPosition() != correct.filter.meanPosition());
 }
 #endif
 
 TEST_CASE("DIEKFpm: five-bar with coupler gyroscopes (fails in the reference, spec §10.3)",
           "[filters][DIEKFpm]") {
-  const testing::Protocol protocol("fivebar", kCouplerGyros);
-  const auto r = run(protocol, {});
-  WARN(describe("DIEKFpm fivebar coupler gyros, defaults", r)
-       << (tracks(r) ? " (keeps track)" : " (fails, as in the reference)"));
+  const testing::Protocol protocol("fivebar", testing::kCouplerGyros);
+  const auto r = protocol.run(makeDiekf, {});
+  WARN(testing::describe("DIEKFpm fivebar coupler gyros, defaults", r)
+       << (testing::tracks(r) ? " (keeps track)" : " (fails, as in the reference)"));
 #ifdef HAVE_MBOBS_MODEL_FIVEBAR
-  const auto withBug = runOnBuggedFiveBar(protocol, kCouplerGyros);
-  WARN(describe("DIEKFpm fivebar coupler gyros, model with the reference Phiq_times_qp_q bug", withBug)
-       << (tracks(withBug) ? " (keeps track)" : " (fails)"));
+  const auto withBug = testing::runOnBuggedFiveBar(makeDiekf, protocol, testing::kCouplerGyros);
+  WARN(testing::describe("DIEKFpm fivebar coupler gyros, model with the reference Phiq_times_qp_q bug", withBug)
+       << (testing::tracks(withBug) ? " (keeps track)" : " (fails)"));
 #endif
   // Reported, not asserted: the reference fails here too, with and without the model bug
   // (spec §9 #33, §10.3).
@@ -182,7 +118,7 @@ TEST_CASE("DIEKFpm: five-bar with coupler gyroscopes (fails in the reference, sp
 }
 
 TEST_CASE("DIEKFpm: parameters, layout and plugin-facing details", "[filters][DIEKFpm]") {
-  const testing::Protocol protocol("fivebar", kCrankEncoders, 10, 0.05);
+  const testing::Protocol protocol("fivebar", testing::kCrankEncoders, 10, 0.05);
   auto setup = protocol.setup;
   mbobs::filters::DiekfPm filter;
   setup.parameters = {{"perfect_measurement_varianse", 1.0}};

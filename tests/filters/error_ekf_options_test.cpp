@@ -9,7 +9,7 @@
 
 namespace {
 using mbobs::filters::ErrorEkf;
-std::unique_ptr<mbobs::Filter> make() { return std::make_unique<ErrorEkf>(); }
+std::unique_ptr<mbobs::Filter> makeErrorEkf() { return std::make_unique<ErrorEkf>(); }
 
 // Both cranks' encoders and both couplers' gyroscopes on the five-bar: 4 channels a step.
 testing::Protocol fivebarFourChannels(double duration = 2.0) {
@@ -28,7 +28,7 @@ TEST_CASE("errorEKF four-bar coupler gyro: mean over seeds 1..5 matches spec §1
   double z = 0.0, zp = 0.0, zpp = 0.0, uncorrected = 0.0;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     testing::Protocol protocol("fourbar", {{"gyroscope", {{"attach", "coupler"}}}}, seed);
-    const auto r = protocol.run(make);
+    const auto r = protocol.run(makeErrorEkf);
     REQUIRE_FALSE(r.diverged);
     z += r.filter.meanPosition() / 5;
     zp += r.filter.meanVelocity() / 5;
@@ -45,8 +45,8 @@ TEST_CASE("errorEKF four-bar coupler gyro: mean over seeds 1..5 matches spec §1
 
 TEST_CASE("errorEKF: sequential scalar updates give the batch estimate up to rounding", "[filters][errorEKF]") {
   auto protocol = fivebarFourChannels();
-  const auto batch = protocol.run(make, {}, true);
-  const auto sequential = protocol.run(make, {{"update", "sequential"}}, true);
+  const auto batch = protocol.run(makeErrorEkf, {}, true);
+  const auto sequential = protocol.run(makeErrorEkf, {{"update", "sequential"}}, true);
   REQUIRE_FALSE(batch.diverged);
   REQUIRE_FALSE(sequential.diverged);
   // The update is linear in the error state: the two orders of processing differ by rounding,
@@ -75,15 +75,15 @@ TEST_CASE("errorEKF: excluded DOFs leave the error state and follow the dynamics
 
   // An encoder on crank 1 reads z1 alone and P starts block-diagonal per DOF, so the error of
   // z2 never correlates with the readings: excluding it changes nothing, to the bit.
-  const auto full = encoder.run(make, {}, true);
-  const auto reduced = encoder.run(make, {{"excluded_dofs", {second}}}, true);
+  const auto full = encoder.run(makeErrorEkf, {}, true);
+  const auto reduced = encoder.run(makeErrorEkf, {{"excluded_dofs", {second}}}, true);
   REQUIRE_FALSE(reduced.diverged);
   CHECK(full.q == reduced.q);
   // A gyroscope on coupler 1 sees both DOFs: with z2 excluded the runs differ (and, z2 being
   // observable and wrong, the filter does worse: exclusion is for DOFs no sensor observes).
   testing::Protocol gyro("fivebar", {{"gyroscope", {{"attach", "coupler1"}}}}, 10, 2.0);
-  const auto both = gyro.run(make, {}, true);
-  const auto one = gyro.run(make, {{"excluded_dofs", {second}}}, true);
+  const auto both = gyro.run(makeErrorEkf, {}, true);
+  const auto one = gyro.run(makeErrorEkf, {{"excluded_dofs", {second}}}, true);
   REQUIRE_FALSE(one.diverged);
   CHECK((both.q - one.q).cwiseAbs().maxCoeff() > 1e-6);
   CHECK(both.filter.meanPosition() < one.filter.meanPosition());
@@ -119,31 +119,31 @@ TEST_CASE("errorEKF: excluded DOFs leave the error state and follow the dynamics
 
 TEST_CASE("errorEKF: Mahalanobis gates reject readings and count them", "[filters][errorEKF]") {
   testing::Protocol protocol("fourbar", {{"gyroscope", {{"attach", "coupler"}}}}, 10, 1.0);
-  const auto open = protocol.run(make, {}, true);
+  const auto open = protocol.run(makeErrorEkf, {}, true);
   // The same run with no reading at any step.
   const auto readings = protocol.measurements;
   for (auto& m : protocol.measurements) m.available.setConstant(false);
-  const auto blind = protocol.run(make, {}, true);
+  const auto blind = protocol.run(makeErrorEkf, {}, true);
   protocol.measurements = readings;
   const long total = static_cast<long>(protocol.measurements.size());
   for (const char* mode : {"batch", "sequential"}) {
     INFO("update " << mode);
     // A gate nobody passes: every reading rejected, the run of a filter without readings.
     protocol.setup.gateChi2 = Eigen::VectorXd::Constant(1, 1e-30);
-    const auto closed = protocol.run(make, {{"update", mode}}, true);
+    const auto closed = protocol.run(makeErrorEkf, {{"update", mode}}, true);
     CHECK(closed.health.gated == total);
     CHECK(closed.health.updates == 0);
     CHECK(closed.q == blind.q);
     // A gate everybody passes changes nothing.
     protocol.setup.gateChi2 = Eigen::VectorXd::Constant(1, 1e30);
-    const auto wide = protocol.run(make, {{"update", mode}}, true);
+    const auto wide = protocol.run(makeErrorEkf, {{"update", mode}}, true);
     CHECK(wide.health.gated == 0);
     if (std::string(mode) == "batch") CHECK(wide.q == open.q);
     // Tighter gates reject more; every reading is either applied or gated.
     long previous = -1;
     for (const double gate : {100.0, 3.84, 0.1, 1e-3}) {
       protocol.setup.gateChi2 = Eigen::VectorXd::Constant(1, gate);
-      const auto r = protocol.run(make, {{"update", mode}});
+      const auto r = protocol.run(makeErrorEkf, {{"update", mode}});
       INFO("gate " << gate << ": gated " << r.health.gated << " of " << total);
       CHECK(r.health.gated + r.health.updates == total);
       CHECK(r.health.gated >= previous);
@@ -173,7 +173,7 @@ TEST_CASE("errorEKF: start_acceleration given follows an accurately started ALI3
   const auto run = [&](const char* start) {
     const auto setup = mbobs::makeFilterSetup(*model, sensors, Eigen::VectorXd::Ones(1), 5e-3,
                                               {{"start_acceleration", start}});
-    return mbobs::runEstimation(make, setup, truth, none, {});
+    return mbobs::runEstimation(makeErrorEkf, setup, truth, none, {});
   };
   const auto given = run("given");
   const auto zero = run("zero");
@@ -191,8 +191,8 @@ TEST_CASE("errorEKF: on the four-bar, whose only force is gravity, the dynamic t
   // K = C = 0 there, so A = [0 I; 0 0] and (I − Δt/2·A)⁻¹(I + Δt/2·A) = [I Δt·I; 0 I] exactly:
   // the same estimates up to the round-off of the full F P Fᵀ product against the block formula.
   testing::Protocol protocol("fourbar", {{"gyroscope", {{"attach", "coupler"}}}}, 10, 2.0);
-  const auto kinematic = protocol.run(make, {}, true);
-  const auto dynamic = protocol.run(make, {{"transition", "dynamic"}, {"transition_refresh_steps", 3}}, true);
+  const auto kinematic = protocol.run(makeErrorEkf, {}, true);
+  const auto dynamic = protocol.run(makeErrorEkf, {{"transition", "dynamic"}, {"transition_refresh_steps", 3}}, true);
   REQUIRE_FALSE(dynamic.diverged);
   const double difference = (dynamic.q - kinematic.q).cwiseAbs().maxCoeff();
   INFO("largest difference of q over the 2 s: " << difference);

@@ -15,7 +15,7 @@
 
 namespace {
 using mbobs::filters::ErrorEkf;
-std::unique_ptr<mbobs::Filter> make() { return std::make_unique<ErrorEkf>(); }
+std::unique_ptr<mbobs::Filter> makeProjectedErrorEkf() { return std::make_unique<ErrorEkf>(); }
 
 double constraintResidual(const mbobs::Model& model, const Eigen::VectorXd& q) {
   Eigen::VectorXd phi(model.constraintCount());
@@ -125,7 +125,7 @@ TEST_CASE("errorEKF projected correction: as accurate as the reference on the sp
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
     testing::Protocol protocol("fourbar", {{"gyroscope", {{"attach", "coupler"}}}}, seed);
     for (int v = 0; v < 2; ++v) {
-      const auto r = protocol.run(make, {{"correction", corrections[v]}}, true);
+      const auto r = protocol.run(makeProjectedErrorEkf, {{"correction", corrections[v]}}, true);
       REQUIRE_FALSE(r.diverged);
       z[v] += r.filter.meanPosition() / 5;
       zp[v] += r.filter.meanVelocity() / 5;

@@ -5,7 +5,7 @@
 #include "protocol.hpp"
 
 namespace {
-void print(const std::string& label, const mbobs::EstimationResult& r) {
+void printErrorEkf(const std::string& label, const mbobs::EstimationResult& r) {
   WARN(label << ": RMSE z " << r.filter.meanPosition() << " zp " << r.filter.meanVelocity()
              << " zpp " << r.filter.meanAcceleration() << " | uncorrected z "
              << r.uncorrected.meanPosition() << " | " << r.microsecondsPerStep << " us/step"
@@ -17,8 +17,8 @@ void print(const std::string& label, const mbobs::EstimationResult& r) {
 TEST_CASE("errorEKF on the four-bar with a coupler gyroscope (spec §10.3)", "[filters][errorEKF]") {
   testing::Protocol protocol("fourbar", {{"gyroscope", {{"attach", "coupler"}}}});
   const auto r = protocol.run([] { return std::make_unique<mbobs::filters::ErrorEkf>(); });
-  print("errorEKF", r);
+  printErrorEkf("errorEKF", r);
   const auto fe = protocol.run([] { return std::make_unique<mbobs::filters::ErrorEkfFe>(); });
-  print("errorEKF_FE", fe);
+  printErrorEkf("errorEKF_FE", fe);
   CHECK_FALSE(r.diverged);
 }

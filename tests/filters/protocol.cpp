@@ -1,5 +1,7 @@
 #include "protocol.hpp"
 
+#include <sstream>
+
 #include "mbobs/error.hpp"
 #ifdef HAVE_MBOBS_MODEL_FOURBAR
 #include "fourbar.hpp"
@@ -62,12 +64,59 @@ Protocol::Protocol(const std::string& model, const std::vector<SensorRequest>& s
 }
 
 mbobs::EstimationResult Protocol::run(const std::function<std::unique_ptr<mbobs::Filter>()>& make,
-                                      const nlohmann::json& parameters, bool keepHistory) {
+                                      const nlohmann::json& parameters, bool keepHistory,
+                                      int repetitions) const {
   auto s = setup;
   s.parameters = parameters;
   mbobs::EstimationOptions options;
   options.keepHistory = keepHistory;
+  options.timingRepetitions = repetitions;
   return mbobs::runEstimation(make, s, groundTruth, measurements, options);
 }
+
+std::string describe(const std::string& label, const mbobs::EstimationResult& r) {
+  std::ostringstream s;
+  s << label << ": RMSE z " << r.filter.meanPosition() << " zp " << r.filter.meanVelocity() << " zpp "
+    << r.filter.meanAcceleration() << " | uncorrected z " << r.uncorrected.meanPosition() << " | "
+    << r.microsecondsPerStep << " us/step | npd " << r.health.notPositiveDefinite << " nonconv "
+    << r.health.nonConvergedIterations << " | NEES " << r.neesMean;
+  if (r.diverged) s << " | DIVERGED at step " << r.divergedAtStep << ": " << r.message;
+  return s.str();
+}
+
+bool tracks(const mbobs::EstimationResult& r) {
+  return !r.diverged && r.filter.meanPosition() < 0.1 * r.uncorrected.meanPosition();
+}
+
+bool keepsTrack(const mbobs::EstimationResult& r) { return !r.diverged && r.filter.meanPosition() < 0.2; }
+
+bool withinFactor2(double measured, double table) {
+  return measured > 0.5 * table && measured < 2.0 * table;
+}
+
+bool sameHistory(const mbobs::EstimationResult& a, const mbobs::EstimationResult& b) {
+  return a.q.rows() == b.q.rows() && (a.q.array() == b.q.array()).all() &&
+         (a.qp.array() == b.qp.array()).all() && (a.qpp.array() == b.qpp.array()).all();
+}
+
+#ifdef HAVE_MBOBS_MODEL_FIVEBAR
+mbobs::EstimationResult runOnBuggedFiveBar(const std::function<std::unique_ptr<mbobs::Filter>()>& make,
+                                           const Protocol& protocol,
+                                           const std::vector<SensorRequest>& requests) {
+  mbobs::models::FiveBarParameters parameters;
+  parameters.referencePhiqTimesQpQBug = true;
+  const mbobs::models::FiveBar buggedTruth(parameters);
+  mbobs::ModelErrors errors;
+  errors.kinds = {mbobs::ModelErrors::Kind::gravity, mbobs::ModelErrors::Kind::initialPosition};
+  const auto bugged = buggedTruth.withErrors(errors);
+  mbobs::SensorSet sensors;
+  for (const auto& request : requests) sensors.add(makeSensor(request, *bugged));
+  const auto setup = mbobs::makeFilterSetup(*bugged, sensors, Eigen::VectorXd::Ones(sensors.dimension()),
+                                            protocol.setup.dt, nlohmann::json::object());
+  mbobs::EstimationOptions options;
+  options.keepHistory = true;
+  return mbobs::runEstimation(make, setup, protocol.groundTruth, protocol.measurements, options);
+}
+#endif
 
 }  // namespace testing

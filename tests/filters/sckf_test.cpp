@@ -10,85 +10,40 @@
 #include "mbobs/error.hpp"
 #include "protocol.hpp"
 #include "sckf.hpp"
-#ifdef HAVE_MBOBS_MODEL_FIVEBAR
-#include "fivebar.hpp"
-#endif
 
 namespace {
 
 std::unique_ptr<mbobs::Filter> makeSckf() { return std::make_unique<mbobs::filters::Sckf>(); }
 
-const std::vector<testing::SensorRequest> kCouplerGyro{{"gyroscope", {{"attach", "coupler"}}}};
-const std::vector<testing::SensorRequest> kCrankEncoders{{"encoder", {{"attach", "crank1"}}},
-                                                         {"encoder", {{"attach", "crank2"}}}};
-const std::vector<testing::SensorRequest> kCouplerGyros{{"gyroscope", {{"attach", "coupler1"}}},
-                                                        {"gyroscope", {{"attach", "coupler2"}}}};
 // Spec §10.3, four-bar coupler gyroscope, SCKF (one Octave noise realisation).
-constexpr double kTableZ = 0.0400481, kTableZp = 0.0703718, kTableZpp = 0.475495;
+constexpr double kSckfTableZ = 0.0400481, kSckfTableZp = 0.0703718, kSckfTableZpp = 0.475495;
 // The documented working set for the four-bar coupler gyro (see sckf.hpp).
 const nlohmann::json kRobust{{"dependent_noise_variance", 0.3}};
-
-std::string describe(const std::string& label, const mbobs::EstimationResult& r) {
-  std::ostringstream s;
-  s << label << ": RMSE z " << r.filter.meanPosition() << " zp " << r.filter.meanVelocity() << " zpp "
-    << r.filter.meanAcceleration() << " | uncorrected z " << r.uncorrected.meanPosition() << " | "
-    << r.microsecondsPerStep << " us/step | npd " << r.health.notPositiveDefinite << " nonconv "
-    << r.health.nonConvergedIterations << " | NEES " << r.neesMean;
-  if (r.diverged) s << " | DIVERGED at step " << r.divergedAtStep << ": " << r.message;
-  return s.str();
-}
-
-mbobs::EstimationResult run(const testing::Protocol& protocol, const nlohmann::json& parameters,
-                            bool keepHistory = false, int repetitions = 1) {
-  auto setup = protocol.setup;
-  setup.parameters = parameters;
-  mbobs::EstimationOptions options;
-  options.keepHistory = keepHistory;
-  options.timingRepetitions = repetitions;
-  return mbobs::runEstimation(makeSckf, setup, protocol.groundTruth, protocol.measurements, options);
-}
-
-bool tracks(const mbobs::EstimationResult& r) {
-  return !r.diverged && r.filter.meanPosition() < 0.1 * r.uncorrected.meanPosition();
-}
-
-// Stricter than tracks(): a run that loses track late can still be below a tenth of the
-// uncorrected model's error; 0.2 rad is five times the table's RMSE.
-bool keepsTrack(const mbobs::EstimationResult& r) { return !r.diverged && r.filter.meanPosition() < 0.2; }
-
-bool withinFactor2(double measured, double table) {
-  return measured > 0.5 * table && measured < 2.0 * table;
-}
-
-bool sameHistory(const mbobs::EstimationResult& a, const mbobs::EstimationResult& b) {
-  return a.q.rows() == b.q.rows() && (a.q.array() == b.q.array()).all() &&
-         (a.qp.array() == b.qp.array()).all() && (a.qpp.array() == b.qpp.array()).all();
-}
 
 }  // namespace
 
 TEST_CASE("SCKF: four-bar with a coupler gyroscope (spec §10.3)", "[filters][SCKF]") {
-  const testing::Protocol protocol("fourbar", kCouplerGyro);
+  const testing::Protocol protocol("fourbar", testing::kCouplerGyro);
   // Defaults (the reference's identity noise on the dependent coordinates): with the protocol's
   // seed this realisation loses track where the gyro stops seeing the crank rate (sckf.hpp).
-  const auto defaults = run(protocol, {}, false, 3);
-  WARN(describe("SCKF fourbar coupler gyro, defaults", defaults)
-       << (keepsTrack(defaults) ? " (keeps track)" : " (loses track)"));
+  const auto defaults = protocol.run(makeSckf, {}, false, 3);
+  WARN(testing::describe("SCKF fourbar coupler gyro, defaults", defaults)
+       << (testing::keepsTrack(defaults) ? " (keeps track)" : " (loses track)"));
   CHECK_FALSE(defaults.diverged);
   CHECK(defaults.health.notPositiveDefinite == 0);
   // The documented working set.
-  const auto robust = run(protocol, kRobust, false, 3);
-  WARN(describe("SCKF fourbar coupler gyro, dependent_noise_variance 0.3", robust));
-  CHECK(tracks(robust));
+  const auto robust = protocol.run(makeSckf, kRobust, false, 3);
+  WARN(testing::describe("SCKF fourbar coupler gyro, dependent_noise_variance 0.3", robust));
+  CHECK(testing::tracks(robust));
   CHECK(robust.health.notPositiveDefinite == 0);
   CHECK(robust.health.nonConvergedIterations == 0);
 }
 
 TEST_CASE("SCKF: five-bar with encoders on both cranks", "[filters][SCKF]") {
-  const testing::Protocol protocol("fivebar", kCrankEncoders);
-  const auto r = run(protocol, {}, false, 3);
-  WARN(describe("SCKF fivebar crank encoders, defaults", r));
-  CHECK(tracks(r));
+  const testing::Protocol protocol("fivebar", testing::kCrankEncoders);
+  const auto r = protocol.run(makeSckf, {}, false, 3);
+  WARN(testing::describe("SCKF fivebar crank encoders, defaults", r));
+  CHECK(testing::tracks(r));
   CHECK(r.health.notPositiveDefinite == 0);
 }
 
@@ -99,18 +54,18 @@ TEST_CASE("SCKF: four-bar coupler gyro, seeds 1..5 against spec §10.3", "[filte
   int robustKept = 0;
   std::ostringstream perSeed;
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    const testing::Protocol protocol("fourbar", kCouplerGyro, seed);
-    const auto r = run(protocol, {});
+    const testing::Protocol protocol("fourbar", testing::kCouplerGyro, seed);
+    const auto r = protocol.run(makeSckf, {});
     perSeed << " " << r.filter.meanPosition();
     zAll += r.filter.meanPosition() / 5;
-    if (keepsTrack(r)) {
+    if (testing::keepsTrack(r)) {
       ++kept;
       z += r.filter.meanPosition();
       zp += r.filter.meanVelocity();
       zpp += r.filter.meanAcceleration();
     }
-    const auto s = run(protocol, kRobust);
-    if (keepsTrack(s)) ++robustKept;
+    const auto s = protocol.run(makeSckf, kRobust);
+    if (testing::keepsTrack(s)) ++robustKept;
     rz += s.filter.meanPosition() / 5;
     rzp += s.filter.meanVelocity() / 5;
     rzpp += s.filter.meanAcceleration() / 5;
@@ -121,91 +76,72 @@ TEST_CASE("SCKF: four-bar coupler gyro, seeds 1..5 against spec §10.3", "[filte
   zpp /= kept;
   WARN("SCKF defaults, seeds 1..5: z RMSE per seed" << perSeed.str() << "; mean of all " << zAll << "; "
        << kept << " of 5 keep track, their means z " << z << " zp " << zp << " zpp " << zpp
-       << " (table " << kTableZ << " " << kTableZp << " " << kTableZpp << ")");
+       << " (table " << kSckfTableZ << " " << kSckfTableZp << " " << kSckfTableZpp << ")");
   WARN("SCKF dependent_noise_variance 0.3, seeds 1..5: mean z " << rz << " zp " << rzp << " zpp " << rzpp);
   // The runs that keep track reproduce the table; the others are the failure mode of sckf.hpp.
-  CHECK(withinFactor2(z, kTableZ));
-  CHECK(withinFactor2(zp, kTableZp));
-  CHECK(withinFactor2(zpp, kTableZpp));
+  CHECK(testing::withinFactor2(z, kSckfTableZ));
+  CHECK(testing::withinFactor2(zp, kSckfTableZp));
+  CHECK(testing::withinFactor2(zpp, kSckfTableZpp));
   CHECK(robustKept == 5);
-  CHECK(withinFactor2(rz, kTableZ));
-  CHECK(withinFactor2(rzp, kTableZp));
-  CHECK(withinFactor2(rzpp, kTableZpp));
+  CHECK(testing::withinFactor2(rz, kSckfTableZ));
+  CHECK(testing::withinFactor2(rzp, kSckfTableZp));
+  CHECK(testing::withinFactor2(rzpp, kSckfTableZpp));
 }
 
 TEST_CASE("SCKF: the same seed gives bit-identical estimates", "[filters][SCKF]") {
-  const testing::Protocol protocol("fourbar", kCouplerGyro, 3, 3.0);
-  const auto a = run(protocol, {}, true);
-  const auto b = run(protocol, {}, true);
+  const testing::Protocol protocol("fourbar", testing::kCouplerGyro, 3, 3.0);
+  const auto a = protocol.run(makeSckf, {}, true);
+  const auto b = protocol.run(makeSckf, {}, true);
   REQUIRE(a.q.rows() == 601);
-  CHECK(sameHistory(a, b));
+  CHECK(testing::sameHistory(a, b));
 }
 
 TEST_CASE("SCKF: multirate readings (coupler gyro every step, crank encoder every 4th)",
           "[filters][SCKF]") {
   const testing::Protocol protocol(
       "fourbar", {{"gyroscope", {{"attach", "coupler"}}}, {"encoder", {{"attach", "crank"}, {"period_s", 0.02}}}});
-  const auto r = run(protocol, {});
-  WARN(describe("SCKF fourbar gyro + encoder every 4th step, defaults", r));
-  CHECK(tracks(r));
+  const auto r = protocol.run(makeSckf, {});
+  WARN(testing::describe("SCKF fourbar gyro + encoder every 4th step, defaults", r));
+  CHECK(testing::tracks(r));
   CHECK(r.health.updates == 2000);
 }
 
 TEST_CASE("SCKF: tangent-space dependent noise changes the result (it diverges)", "[filters][SCKF]") {
-  const testing::Protocol protocol("fourbar", kCouplerGyro, 10, 1.0);
-  const auto diagonal = run(protocol, {}, true);
-  const auto tangent = run(protocol, {{"dependent_noise", "tangent"}}, true);
-  WARN(describe("SCKF fourbar 1 s, dependent_noise tangent", tangent)
+  const testing::Protocol protocol("fourbar", testing::kCouplerGyro, 10, 1.0);
+  const auto diagonal = protocol.run(makeSckf, {}, true);
+  const auto tangent = protocol.run(makeSckf, {{"dependent_noise", "tangent"}}, true);
+  WARN(testing::describe("SCKF fourbar 1 s, dependent_noise tangent", tangent)
        << " | z std at step 80: tangent "
        << (tangent.positionStd.rows() > 80 ? tangent.positionStd(80, 0) : std::nan(""))
        << ", diagonal " << diagonal.positionStd(80, 0));
-  CHECK_FALSE(sameHistory(diagonal, tangent));
+  CHECK_FALSE(testing::sameHistory(diagonal, tangent));
   // A smaller diagonal changes it too.
-  CHECK_FALSE(sameHistory(diagonal, run(protocol, kRobust, true)));
+  CHECK_FALSE(testing::sameHistory(diagonal, protocol.run(makeSckf, kRobust, true)));
 }
 
 #ifdef HAVE_MBOBS_MODEL_FIVEBAR
-namespace {
-// The protocol's run, but on a filter model with the reference's Φq_times_qp_q bug (spec §1.4.2).
-mbobs::EstimationResult runOnBuggedFiveBar(const testing::Protocol& protocol,
-                                           const std::vector<testing::SensorRequest>& requests) {
-  mbobs::models::FiveBarParameters parameters;
-  parameters.referencePhiqTimesQpQBug = true;
-  const mbobs::models::FiveBar buggedTruth(parameters);
-  mbobs::ModelErrors errors;
-  errors.kinds = {mbobs::ModelErrors::Kind::gravity, mbobs::ModelErrors::Kind::initialPosition};
-  const auto bugged = buggedTruth.withErrors(errors);
-  mbobs::SensorSet sensors;
-  for (const auto& request : requests) sensors.add(testing::makeSensor(request, *bugged));
-  const auto setup = mbobs::makeFilterSetup(*bugged, sensors, Eigen::VectorXd::Ones(sensors.dimension()),
-                                            protocol.setup.dt, nlohmann::json::object());
-  mbobs::EstimationOptions options;
-  options.keepHistory = true;
-  return mbobs::runEstimation(makeSckf, setup, protocol.groundTruth, protocol.measurements, options);
-}
-}  // namespace
 
 TEST_CASE("SCKF: the five-bar model's reference Φq_times_qp_q bug changes the result",
           "[filters][SCKF]") {
-  const testing::Protocol protocol("fivebar", kCrankEncoders);
-  const auto withBug = runOnBuggedFiveBar(protocol, kCrankEncoders);
-  const auto correct = run(protocol, {}, true);
-  WARN(describe("SCKF fivebar crank encoders, model with the reference Phiq_times_qp_q bug", withBug));
-  CHECK_FALSE(sameHistory(withBug, correct));
+  const testing::Protocol protocol("fivebar", testing::kCrankEncoders);
+  const auto withBug = testing::runOnBuggedFiveBar(makeSckf, protocol, testing::kCrankEncoders);
+  const auto correct = protocol.run(makeSckf, {}, true);
+  WARN(testing::describe("SCKF fivebar crank encoders, model with the reference Phiq_times_qp_q bug", withBug));
+  CHECK_FALSE(testing::sameHistory(withBug, correct));
   CHECK(withBug.filter.meanPosition() != correct.filter.meanPosition());
 }
 #endif
 
 TEST_CASE("SCKF: five-bar with coupler gyroscopes (fails in the reference, spec §10.3)",
           "[filters][SCKF]") {
-  const testing::Protocol protocol("fivebar", kCouplerGyros);
-  const auto r = run(protocol, {});
-  WARN(describe("SCKF fivebar coupler gyros, defaults", r)
-       << (tracks(r) ? " (keeps track)" : " (fails, as in the reference)"));
+  const testing::Protocol protocol("fivebar", testing::kCouplerGyros);
+  const auto r = protocol.run(makeSckf, {});
+  WARN(testing::describe("SCKF fivebar coupler gyros, defaults", r)
+       << (testing::tracks(r) ? " (keeps track)" : " (fails, as in the reference)"));
 #ifdef HAVE_MBOBS_MODEL_FIVEBAR
-  const auto withBug = runOnBuggedFiveBar(protocol, kCouplerGyros);
-  WARN(describe("SCKF fivebar coupler gyros, model with the reference Phiq_times_qp_q bug", withBug)
-       << (tracks(withBug) ? " (keeps track)" : " (fails)"));
+  const auto withBug = testing::runOnBuggedFiveBar(makeSckf, protocol, testing::kCouplerGyros);
+  WARN(testing::describe("SCKF fivebar coupler gyros, model with the reference Phiq_times_qp_q bug", withBug)
+       << (testing::tracks(withBug) ? " (keeps track)" : " (fails)"));
 #endif
   // Reported, not asserted: the reference fails here too, with and without the model bug
   // (spec §9 #33, §10.3).
@@ -213,7 +149,7 @@ TEST_CASE("SCKF: five-bar with coupler gyroscopes (fails in the reference, spec 
 }
 
 TEST_CASE("SCKF: parameters, layout and plugin-facing details", "[filters][SCKF]") {
-  const testing::Protocol protocol("fivebar", kCrankEncoders, 10, 0.05);
+  const testing::Protocol protocol("fivebar", testing::kCrankEncoders, 10, 0.05);
   auto setup = protocol.setup;
   mbobs::filters::Sckf filter;
   setup.parameters = {{"dependent_noise_varianse", 1.0}};

@@ -8,7 +8,7 @@ namespace {
 
 std::unique_ptr<mbobs::Filter> makeUkf() { return std::make_unique<mbobs::filters::Ukf>(); }
 
-void report(const std::string& label, const mbobs::EstimationResult& r) {
+void reportUkf(const std::string& label, const mbobs::EstimationResult& r) {
   WARN("UKF " << label << ": RMSE z " << r.filter.meanPosition() << " zp " << r.filter.meanVelocity()
               << " zpp " << r.filter.meanAcceleration() << " | uncorrected z "
               << r.uncorrected.meanPosition() << " | " << r.microsecondsPerStep << " us/step"
@@ -20,15 +20,11 @@ void report(const std::string& label, const mbobs::EstimationResult& r) {
 }
 
 /// The protocol's run with the median time of `repetitions` runs (accuracy from the first).
-mbobs::EstimationResult runTimed(const testing::Protocol& protocol, int repetitions = 3) {
+mbobs::EstimationResult runUkfTimed(const testing::Protocol& protocol, int repetitions = 3) {
   mbobs::EstimationOptions options;
   options.timingRepetitions = repetitions;
   return mbobs::runEstimation(makeUkf, protocol.setup, protocol.groundTruth, protocol.measurements, options);
 }
-
-const std::vector<testing::SensorRequest> couplerGyro{{"gyroscope", {{"attach", "coupler"}}}};
-const std::vector<testing::SensorRequest> crankEncoders{{"encoder", {{"attach", "crank1"}}},
-                                                        {"encoder", {{"attach", "crank2"}}}};
 
 }  // namespace
 
@@ -51,9 +47,9 @@ TEST_CASE("UKF weights match spec §6.4", "[filters][UKF]") {
 }
 
 TEST_CASE("UKF on the four-bar with a coupler gyroscope", "[filters][UKF]") {
-  testing::Protocol protocol("fourbar", couplerGyro);
-  const auto r = runTimed(protocol);
-  report("four-bar coupler gyro, seed 10", r);
+  testing::Protocol protocol("fourbar", testing::kCouplerGyro);
+  const auto r = runUkfTimed(protocol);
+  reportUkf("four-bar coupler gyro, seed 10", r);
   CHECK_FALSE(r.diverged);
   CHECK(r.filter.meanPosition() < 0.1 * r.uncorrected.meanPosition());
   CHECK(r.health.updates == protocol.groundTruth.steps());
@@ -61,9 +57,9 @@ TEST_CASE("UKF on the four-bar with a coupler gyroscope", "[filters][UKF]") {
 }
 
 TEST_CASE("UKF on the five-bar with encoders on both cranks", "[filters][UKF]") {
-  testing::Protocol protocol("fivebar", crankEncoders);
-  const auto r = runTimed(protocol);
-  report("five-bar crank encoders, seed 10", r);
+  testing::Protocol protocol("fivebar", testing::kCrankEncoders);
+  const auto r = runUkfTimed(protocol);
+  reportUkf("five-bar crank encoders, seed 10", r);
   CHECK_FALSE(r.diverged);
   CHECK(r.filter.meanPosition() < 0.1 * r.uncorrected.meanPosition());
   CHECK(r.health.notPositiveDefinite == 0);
@@ -76,7 +72,7 @@ TEST_CASE("UKF four-bar coupler gyro: mean over seeds 1..5 matches spec §10.3 i
   const double reference[3] = {0.0279149, 0.0218243, 0.393150};
   double mean[3] = {0.0, 0.0, 0.0};
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    testing::Protocol protocol("fourbar", couplerGyro, seed);
+    testing::Protocol protocol("fourbar", testing::kCouplerGyro, seed);
     const auto r = protocol.run(makeUkf);
     REQUIRE_FALSE(r.diverged);
     mean[0] += r.filter.meanPosition() / 5.0;
@@ -94,7 +90,7 @@ TEST_CASE("UKF four-bar coupler gyro: mean over seeds 1..5 matches spec §10.3 i
 
 TEST_CASE("UKF: the same seed gives bit-identical estimates", "[filters][UKF]") {
   for (const auto& [model, sensors] :
-       {std::pair{std::string("fourbar"), couplerGyro}, std::pair{std::string("fivebar"), crankEncoders}}) {
+       {std::pair{std::string("fourbar"), testing::kCouplerGyro}, std::pair{std::string("fivebar"), testing::kCrankEncoders}}) {
     testing::Protocol first(model, sensors, 3, 2.0);
     testing::Protocol second(model, sensors, 3, 2.0);
     const auto a = first.run(makeUkf, nlohmann::json::object(), true);
@@ -111,10 +107,10 @@ TEST_CASE("UKF: the same seed gives bit-identical estimates", "[filters][UKF]") 
 }
 
 TEST_CASE("UKF: the Euler variant of the demo runs and differs from trapezoidal", "[filters][UKF]") {
-  testing::Protocol protocol("fourbar", couplerGyro);
+  testing::Protocol protocol("fourbar", testing::kCouplerGyro);
   const auto trapezoidal = protocol.run(makeUkf, nlohmann::json::object(), true);
   const auto euler = protocol.run(makeUkf, {{"integrator", "euler"}}, true);
-  report("four-bar coupler gyro, Euler per sigma point", euler);
+  reportUkf("four-bar coupler gyro, Euler per sigma point", euler);
   CHECK_FALSE(euler.diverged);
   CHECK(euler.filter.meanPosition() < 0.1 * euler.uncorrected.meanPosition());
   CHECK_FALSE((trapezoidal.q.array() == euler.q.array()).all());
@@ -122,7 +118,7 @@ TEST_CASE("UKF: the Euler variant of the demo runs and differs from trapezoidal"
 
 TEST_CASE("UKF: a covariance with an eigenvalue <= min_eigenvalue stops the run (spec §9 #30)",
           "[filters][UKF]") {
-  testing::Protocol protocol("fourbar", couplerGyro, 10, 1.0);
+  testing::Protocol protocol("fourbar", testing::kCouplerGyro, 10, 1.0);
   // P0 with a zero variance of z: the first step cannot draw its sigma points.
   const auto r = protocol.run(makeUkf, {{"init_var_z", 0.0}});
   CHECK(r.diverged);
@@ -140,7 +136,7 @@ TEST_CASE("UKF: a covariance with an eigenvalue <= min_eigenvalue stops the run 
 }
 
 TEST_CASE("UKF: parameters are read strictly and take effect", "[filters][UKF]") {
-  testing::Protocol protocol("fourbar", couplerGyro, 10, 1.0);
+  testing::Protocol protocol("fourbar", testing::kCouplerGyro, 10, 1.0);
   CHECK_THROWS_AS(protocol.run(makeUkf, {{"alpah", 1e-3}}), mbobs::InputError);
   CHECK_THROWS_AS(protocol.run(makeUkf, {{"integrator", "rk4"}}), mbobs::InputError);
   CHECK_THROWS_AS(protocol.run(makeUkf, {{"alpha", 0.0}}), mbobs::InputError);
@@ -167,12 +163,12 @@ TEST_CASE("UKF: parameters are read strictly and take effect", "[filters][UKF]")
 }
 
 TEST_CASE("UKF: steps without readings only predict (multirate)", "[filters][UKF]") {
-  testing::Protocol protocol("fivebar", crankEncoders, 10, 2.0);
+  testing::Protocol protocol("fivebar", testing::kCrankEncoders, 10, 2.0);
   // crank1 reads every step, crank2 every 5th step.
   for (std::size_t i = 0; i < protocol.measurements.size(); ++i)
     if ((i + 1) % 5 != 0) protocol.measurements[i].available[1] = false;
   const auto r = protocol.run(makeUkf);
-  report("five-bar crank encoders, crank2 every 5th step, 2 s", r);
+  reportUkf("five-bar crank encoders, crank2 every 5th step, 2 s", r);
   CHECK_FALSE(r.diverged);
   CHECK(r.health.updates == static_cast<long>(protocol.measurements.size()));
   CHECK(r.filter.meanPosition() < r.uncorrected.meanPosition());

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "mbobs/kinematics.hpp"
+#include "support/finite_difference.hpp"
 #ifdef HAVE_MBOBS_MODEL_NBAR_CHAIN
 #include "nbar_chain.hpp"
 #endif
@@ -42,18 +43,6 @@ void expectClose(const MatrixXd& analytic, const MatrixXd& numeric, const std::s
   CHECK(worst <= tolerance);
 }
 
-MatrixXd jacobianFD(const std::function<VectorXd(const VectorXd&)>& g, const VectorXd& x) {
-  const double h = 1e-6;
-  const VectorXd g0 = g(x);
-  MatrixXd J(g0.size(), x.size());
-  for (Eigen::Index k = 0; k < x.size(); ++k) {
-    VectorXd plus = x, minus = x;
-    plus[k] += h;
-    minus[k] -= h;
-    J.col(k) = (g(plus) - g(minus)) / (2.0 * h);
-  }
-  return J;
-}
 
 bool nearBranchSwitch(double angle) { return std::abs(std::abs(std::sin(angle)) - 0.7) < 0.05; }
 
@@ -93,7 +82,7 @@ void checkState(const mbobs::Model& model, const VectorXd& q, const VectorXd& qp
   const MatrixXd J = phiq(q);
   CHECK(phi(q).lpNorm<Eigen::Infinity>() <= 1e-11);
   CHECK((J * qp).lpNorm<Eigen::Infinity>() <= 1e-11);
-  expectClose(J, jacobianFD(phi, q), "Phi_q");
+  expectClose(J, mbobs_test::jacobianFD(phi, q), "Phi_q");
 
   for (const VectorXd* w : {&v, &qp}) {
     const double h = 1e-6;
@@ -116,7 +105,7 @@ void checkState(const mbobs::Model& model, const VectorXd& q, const VectorXd& qp
   };
   MatrixXd termJacobian(m, n);
   model.velocityTermJacobian(q, qp, termJacobian);
-  expectClose(termJacobian, jacobianFD(term, q), "d(Phi_q_dot qp)/dq");
+  expectClose(termJacobian, mbobs_test::jacobianFD(term, q), "d(Phi_q_dot qp)/dq");
 
   const double t = 0.3;
   auto forcesOfQ = [&](const VectorXd& x) {
@@ -131,15 +120,15 @@ void checkState(const mbobs::Model& model, const VectorXd& q, const VectorXd& qp
   };
   MatrixXd K(n, n), C(n, n);
   model.forceJacobians(q, qp, t, K, C);
-  expectClose(K, -jacobianFD(forcesOfQ, q), "K = -dQ/dq");
-  expectClose(C, -jacobianFD(forcesOfQp, qp), "C = -dQ/dqp");
+  expectClose(K, -mbobs_test::jacobianFD(forcesOfQ, q), "K = -dQ/dq");
+  expectClose(C, -mbobs_test::jacobianFD(forcesOfQp, qp), "C = -dQ/dqp");
 
   // The potential is the one of the conservative forces: Q(q, 0) + ∂V/∂q = 0 on the point
   // coordinates and the angles alike (no damping at zero velocity).
   auto potential = [&](const VectorXd& x) { return VectorXd::Constant(1, model.potentialEnergy(x)); };
   VectorXd Q0(n);
   model.forces(q, VectorXd::Zero(n), t, Q0);
-  expectClose(-jacobianFD(potential, q).transpose(), Q0, "Q = -dV/dq at rest", 1e-6);
+  expectClose(-mbobs_test::jacobianFD(potential, q).transpose(), Q0, "Q = -dV/dq at rest", 1e-6);
 
   // Sparse structure.
   REQUIRE(model.hasSparseStructure());

@@ -121,7 +121,7 @@ TEST_CASE("four-bar: bad-model initial state of spec §5.1 (errors gravity + ini
 
 namespace {
 // Spec §10.2: matrix R + trapezoidal, Δt = 5 ms, 10 s from rest; stored row i is t = i·Δt.
-struct Sample {
+struct FiveBarSample {
   int step;
   double z[2], zp[2], zpp[2];
 };
@@ -138,7 +138,7 @@ mbobs::Trajectory groundTruth(const mbobs::Model& model) {
 }  // namespace
 
 TEST_CASE("five-bar: ground-truth trajectory of spec §10.2") {
-  const Sample samples[4] = {
+  const FiveBarSample samples[4] = {
       {1,
        {-0.0002875122092, 3.141901129},
        {-0.1150048837, 0.1233899786},

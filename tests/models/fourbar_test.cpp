@@ -24,11 +24,11 @@ TEST_CASE("four-bar: consistent initial position and accelerations match spec §
 
 namespace {
 // Spec §10.2: matrix R + trapezoidal, Δt = 5 ms, from rest; row i is t = i·Δt.
-struct Sample {
+struct FourBarSample {
   int step;
   double z, zp, zpp;
 };
-void checkTrajectory(const mbobs::Model& model, const Sample (&samples)[4]) {
+void checkTrajectory(const mbobs::Model& model, const FourBarSample (&samples)[4]) {
   mbobs::Kinematics kinematics(model);
   const auto initial = mbobs::initialState(model, kinematics);
   auto stepper = mbobs::makeFormulation(model, "matrixr");
@@ -46,7 +46,7 @@ void checkTrajectory(const mbobs::Model& model, const Sample (&samples)[4]) {
 }  // namespace
 
 TEST_CASE("four-bar: ground-truth trajectory of spec §10.2") {
-  const Sample samples[4] = {{1, 1.047185115, -0.004974432372, -0.9949377888},
+  const FourBarSample samples[4] = {{1, 1.047185115, -0.004974432372, -0.9949377888},
                              {200, -0.01544247002, -2.756636466, 0.3828256444},
                              {1000, -2.356642902, 6.513971989, -12.94252587},
                              {2000, -4.912577468, 0.03292745553, 0.7528920808}};
@@ -54,7 +54,7 @@ TEST_CASE("four-bar: ground-truth trajectory of spec §10.2") {
 }
 
 TEST_CASE("four-bar: bad-model trajectory of spec §10.2 (errors gravity + initial position)") {
-  const Sample samples[4] = {{1, 1.243549000, 0.0007633239396, 0.1526689452},
+  const FourBarSample samples[4] = {{1, 1.243549000, 0.0007633239396, 0.1526689452},
                              {200, 1.350438210, 0.2802614047, 0.5662091461},
                              {1000, 7.460528240, -0.006893875033, -0.1618105923},
                              {2000, 1.244106327, 0.01311850374, 0.1550955572}};

@@ -10,6 +10,7 @@
 #include "fivebar.hpp"
 #include "fourbar.hpp"
 #include "mbobs/kinematics.hpp"
+#include "support/finite_difference.hpp"
 
 namespace {
 
@@ -40,19 +41,6 @@ void checkAgainst(const MatrixXd& analytic, const MatrixXd& numeric, const std::
   CHECK(worst <= tolerance);
 }
 
-// Central difference of a vector function along each coordinate (columns = coordinates).
-MatrixXd jacobianFD(const std::function<VectorXd(const VectorXd&)>& g, const VectorXd& x,
-                    double h = 1e-6) {
-  const VectorXd g0 = g(x);
-  MatrixXd J(g0.size(), x.size());
-  for (Eigen::Index k = 0; k < x.size(); ++k) {
-    VectorXd plus = x, minus = x;
-    plus[k] += h;
-    minus[k] -= h;
-    J.col(k) = (g(plus) - g(minus)) / (2.0 * h);
-  }
-  return J;
-}
 
 // Random angles safely away from the branch switch at |sin| = 0.7.
 VectorXd randomAngles(std::mt19937& rng, int f) {
@@ -119,7 +107,7 @@ void checkModel(const mbobs::Model& model, std::uint32_t seed, int configuration
     CHECK((J * qp).lpNorm<Eigen::Infinity>() <= 1e-12);
 
     // Φq = ∂Φ/∂q.
-    checkAgainst(J, jacobianFD(phi, q), "Phi_q");
+    checkAgainst(J, mbobs_test::jacobianFD(phi, q), "Phi_q");
 
     // Φ̇q(q, v) = d/dε Φq(q + εv) at ε = 0, for an arbitrary v and for q̇.
     for (const VectorXd* w : {&v, &qp}) {
@@ -149,13 +137,13 @@ void checkModel(const mbobs::Model& model, std::uint32_t seed, int configuration
     };
     MatrixXd termJacobian(m, n);
     model.velocityTermJacobian(q, qp, termJacobian);
-    checkAgainst(termJacobian, jacobianFD(term, q), "d(Phi_q_dot qp)/dq");
+    checkAgainst(termJacobian, mbobs_test::jacobianFD(term, q), "d(Phi_q_dot qp)/dq");
 
     // ∂(Φq·q̇)/∂q with q̇ held fixed (the correct one; the five-bar's bug flag is off).
     auto velocityConstraint = [&](const VectorXd& x) -> VectorXd { return phiq(x) * qp; };
     MatrixXd velocityJacobian(m, n);
     model.constraintVelocityJacobian(q, qp, velocityJacobian);
-    checkAgainst(velocityJacobian, jacobianFD(velocityConstraint, q), "d(Phi_q qp)/dq");
+    checkAgainst(velocityJacobian, mbobs_test::jacobianFD(velocityConstraint, q), "d(Phi_q qp)/dq");
 
     // K = −∂Q/∂q and C = −∂Q/∂q̇.
     const double t = 0.3;
@@ -171,8 +159,8 @@ void checkModel(const mbobs::Model& model, std::uint32_t seed, int configuration
     };
     MatrixXd K(n, n), C(n, n);
     model.forceJacobians(q, qp, t, K, C);
-    checkAgainst(K, -jacobianFD(forcesOfQ, q), "K");
-    checkAgainst(C, -jacobianFD(forcesOfQp, qp), "C");
+    checkAgainst(K, -mbobs_test::jacobianFD(forcesOfQ, q), "K");
+    checkAgainst(C, -mbobs_test::jacobianFD(forcesOfQp, qp), "C");
 
     // R = ∂q/∂z along the manifold: perturb z, re-solve the position problem.
     kinematics.setConfiguration(q);

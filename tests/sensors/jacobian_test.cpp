@@ -19,7 +19,6 @@ namespace s = mbobs::sensors;
 
 namespace {
 
-constexpr double pi = std::numbers::pi;
 constexpr int kStates = 25;
 
 void requireMatch(const Eigen::RowVectorXd& a, const Eigen::RowVectorXd& fd, const char* what) {
@@ -43,7 +42,8 @@ void checkAgainstFiniteDifferences(const mbobs::Sensor& sensor, const State& sta
 
 // Positions [c1, c2] (m) and axes β (rad): those of spec §7.3 plus off-axis ones.
 const double kPositions[][2] = {{0, 0}, {2, 0}, {3, 0}, {4, 0}, {1.3, -0.7}, {0, 0.5}, {-0.4, 2.2}};
-const double kAxes[] = {0.0, pi / 2, -pi / 4, pi / 2 + pi / 10, -pi / 2 - pi / 10, pi, 2.3};
+constexpr double kPi = std::numbers::pi;  // not `pi`: analytic_test.cpp, same unity batch, has one
+const double kAxes[] = {0.0, kPi / 2, -kPi / 4, kPi / 2 + kPi / 10, -kPi / 2 - kPi / 10, kPi, 2.3};
 
 }  // namespace
 

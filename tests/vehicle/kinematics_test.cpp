@@ -76,7 +76,7 @@ TEST_CASE("vehicle: constraint derivatives match central differences", "[vehicle
     };
     Eigen::MatrixXd J(m, n), Jdot(m, n), vtj(m, n);
     model.constraintJacobian(q, J);
-    CHECK(vt::relativeError(J, vt::centralJacobian(phi, q, 1e-6)) < 1e-8);
+    CHECK(vt::relativeError(J, vt::jacobianFD(phi, q, 1e-6)) < 1e-8);
 
     // Φ̇q(q, v) = d/dε Φq(q + ε v).
     model.constraintJacobianDot(q, qp, Jdot);
@@ -96,7 +96,7 @@ TEST_CASE("vehicle: constraint derivatives match central differences", "[vehicle
       return out;
     };
     model.velocityTermJacobian(q, qp, vtj);
-    CHECK(vt::relativeError(vtj, vt::centralJacobian(term, q, 1e-6)) < 1e-7);
+    CHECK(vt::relativeError(vtj, vt::jacobianFD(term, q, 1e-6)) < 1e-7);
 
     // The sparse values are the dense matrices, and the pattern holds every non-zero.
     const auto pattern = model.constraintJacobianPattern();

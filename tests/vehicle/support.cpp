@@ -95,18 +95,6 @@ mbobs::State randomState(const mbobs::vehicle::VehicleModel& model, std::mt19937
   return s;
 }
 
-Eigen::MatrixXd centralJacobian(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
-                                const Eigen::VectorXd& x, double h) {
-  const Eigen::VectorXd f0 = f(x);
-  Eigen::MatrixXd J(f0.size(), x.size());
-  for (Eigen::Index j = 0; j < x.size(); ++j) {
-    Eigen::VectorXd plus = x, minus = x;
-    plus[j] += h;
-    minus[j] -= h;
-    J.col(j) = (f(plus) - f(minus)) / (2.0 * h);
-  }
-  return J;
-}
 
 double relativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / (1.0 + b.cwiseAbs().maxCoeff());

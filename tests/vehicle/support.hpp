@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mbobs/state.hpp"
+#include "support/finite_difference.hpp"
 #include "vehicle_model.hpp"
 
 namespace vt {
@@ -32,9 +33,7 @@ Eigen::VectorXd poseFromIndependent(const mbobs::vehicle::VehicleModel& model, c
 mbobs::State randomState(const mbobs::vehicle::VehicleModel& model, std::mt19937& rng, double t,
                          bool grounded = true);
 
-/// Central differences: column j = (f(x + h e_j) − f(x − h e_j)) / 2h.
-Eigen::MatrixXd centralJacobian(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
-                                const Eigen::VectorXd& x, double h);
+using mbobs_test::jacobianFD;  ///< central differences (tests/support/finite_difference.hpp)
 
 /// max |a − b| / (1 + max |b|).
 double relativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b);
