@@ -16,6 +16,17 @@ option(MBOBS_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(MBOBS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(MBOBS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (scripts/test --sanitize)" OFF)
 option(MBOBS_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; implies MBOBS_SANITIZE)" OFF)
+option(MBOBS_UNITY_BUILD "Compile every library, plugin and program as unity batches (one-shot builds: CI)" OFF)
+# A unity batch compiles up to 16 sources of one target as one file, so the headers they share
+# (Eigen, nlohmann::json, the core interfaces) are parsed and instantiated once per batch instead
+# of once per source. It is for builds made once from nothing (scripts/test and .ci/run turn it on):
+# a developer's incremental build stays one object per source (the default), where changing a
+# source recompiles that source only, and where a source that misses an include of its own still
+# fails to compile. The test binaries are always unity batches (tests/CMakeLists.txt).
+if(MBOBS_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 16)
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

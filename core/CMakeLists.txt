@@ -14,6 +14,10 @@ target_compile_definitions(mbobs_core PRIVATE
   MBOBS_BUILD_PLUGIN_DIR="${MBOBS_PLUGIN_OUTPUT_DIR}"
   MBOBS_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${MBOBS_PLUGIN_INSTALL_DIR}")
 set_target_properties(mbobs_core PROPERTIES OUTPUT_NAME mbobs EXPORT_NAME core VERSION ${PROJECT_VERSION})
+# With MBOBS_UNITY_BUILD these two compile on their own: a class of theirs has a member whose
+# type is in the file's anonymous namespace, which gcc rejects (-Werror=subobject-linkage) only
+# when the file is included, as every file of a unity batch is.
+set_source_files_properties(src/csv_table.cpp src/registry.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # Installed: the library, its headers, the plugin author's header and CMake helper, and a
 # CMake package so an out-of-tree plugin can do find_package(mbobs CONFIG) + mbobs_add_plugin().

@@ -48,10 +48,12 @@ mbobs_install_packages() {
   apt-get install -y -q --no-install-recommends "${missing[@]}"
 }
 
-# Configures (Release) and builds everything into $MBOBS_BUILD.
+# Configures (Release) and builds everything into $MBOBS_BUILD; MBOBS_UNITY_BUILD=ON (.ci/run sets
+# it) compiles the libraries, plugins and programs as unity batches too (CMakeLists.txt).
 mbobs_build() {
   mbobs_log "building into $MBOBS_BUILD"
-  cmake -S "$MBOBS_ROOT" -B "$MBOBS_BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake -S "$MBOBS_ROOT" -B "$MBOBS_BUILD" -DCMAKE_BUILD_TYPE=Release \
+    -DMBOBS_UNITY_BUILD="${MBOBS_UNITY_BUILD:-OFF}" >/dev/null
   cmake --build "$MBOBS_BUILD" -j"$(nproc)"
 }
 
@@ -72,14 +74,16 @@ mbobs_clang() {
 # gcc's time): Debug (assertions on) at -O1, which keeps the sanitized tests fast enough (the
 # test sources too: at -O0 they compile in less than half the time, but the Eigen code inlined
 # into them made a test 8 times slower), with line tables only (-g1: file and line in every
-# report, a quarter less compile time than -g); no benchmarks. Plugins are built with the same flags, so what the tests load with dlopen is
-# instrumented too.
+# report, a quarter less compile time than -g); no benchmarks; every target in unity batches
+# (MBOBS_UNITY_BUILD: this build is made once, not edited). Plugins are built with the same
+# flags, so what the tests load with dlopen is instrumented too.
 mbobs_build_sanitized() {
   local compiler
   compiler=$(mbobs_clang)
   mbobs_log "building with sanitizers ($compiler) into $MBOBS_ASAN_BUILD"
   cmake -S "$MBOBS_ROOT" -B "$MBOBS_ASAN_BUILD" -DCMAKE_CXX_COMPILER="$compiler" -DCMAKE_BUILD_TYPE=Debug \
-    -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DMBOBS_SANITIZE=ON -DMBOBS_BUILD_BENCHMARKS=OFF >/dev/null
+    -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DMBOBS_SANITIZE=ON -DMBOBS_BUILD_BENCHMARKS=OFF \
+    -DMBOBS_UNITY_BUILD=ON >/dev/null
   cmake --build "$MBOBS_ASAN_BUILD" -j"$(nproc)"
 }
 
