@@ -11,9 +11,9 @@
 namespace mbobs_fuzz {
 namespace {
 
-const std::string kFile = "fuzz.csv";
+const std::string kCsvFile = "fuzz.csv";
 
-void require(bool condition, const std::string& what) {
+void requireCsv(bool condition, const std::string& what) {
   if (!condition) throw Finding("csv table: " + what);
 }
 
@@ -30,45 +30,45 @@ mbobs::CsvSchema schema(bool extraColumns, bool smallLimits) {
 /// Reads `input`; an accepted table is checked, a refusal's message too.
 std::optional<mbobs::CsvTable> read(std::string_view input, const mbobs::CsvSchema& s) {
   try {
-    return mbobs::parseCsvTable(input, kFile, s);
+    return mbobs::parseCsvTable(input, kCsvFile, s);
   } catch (const mbobs::InputError& e) {
     const std::string message = e.what();
-    require(message.rfind(kFile + ":", 0) == 0, "a refusal that does not start with the file: " + message);
-    require(std::none_of(message.begin(), message.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; }),
+    requireCsv(message.rfind(kCsvFile + ":", 0) == 0, "a refusal that does not start with the file: " + message);
+    requireCsv(std::none_of(message.begin(), message.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; }),
             "a refusal with a control character (messages are one line): " + message);
-    require(message.size() < 4096, "a refusal of " + std::to_string(message.size()) + " bytes");
+    requireCsv(message.size() < 4096, "a refusal of " + std::to_string(message.size()) + " bytes");
     return std::nullopt;
   }
 }
 
 void check(const mbobs::CsvTable& table, const mbobs::CsvSchema& s) {
   const std::size_t rows = table.rows();
-  require(rows >= 1, "a table without rows");
-  require(table.has("t") && table.has("a") && table.has("b"), "a required column is missing");
-  require(table.columns()[table.timeColumn()] == "t", "the time column is not 't'");
+  requireCsv(rows >= 1, "a table without rows");
+  requireCsv(table.has("t") && table.has("a") && table.has("b"), "a required column is missing");
+  requireCsv(table.columns()[table.timeColumn()] == "t", "the time column is not 't'");
   auto names = table.columns();
   std::sort(names.begin(), names.end());
-  require(std::adjacent_find(names.begin(), names.end()) == names.end(), "a column given twice was accepted");
+  requireCsv(std::adjacent_find(names.begin(), names.end()) == names.end(), "a column given twice was accepted");
   if (!s.extraColumnsAllowed)
-    for (const auto& name : table.columns()) require(name == "t" || name == "a" || name == "b" || name == "c", "an unknown column");
+    for (const auto& name : table.columns()) requireCsv(name == "t" || name == "a" || name == "b" || name == "c", "an unknown column");
   const auto times = table.times();
   for (std::size_t r = 0; r < rows; ++r) {
-    require(std::isfinite(times[r]), "a time that is not finite");
-    if (r > 0) require(times[r] > times[r - 1], "times that do not increase");
-    require(table.rowAtOrBefore(times[r]) == r, "rowAtOrBefore does not find a row's own time");
+    requireCsv(std::isfinite(times[r]), "a time that is not finite");
+    if (r > 0) requireCsv(times[r] > times[r - 1], "times that do not increase");
+    requireCsv(table.rowAtOrBefore(times[r]) == r, "rowAtOrBefore does not find a row's own time");
   }
   for (std::size_t c = 0; c < table.columns().size(); ++c) {
     const auto values = table.values(c);
     const auto mask = table.mask(c);
-    require(values.size() == rows && mask.size() == rows, "a column of another length");
+    requireCsv(values.size() == rows && mask.size() == rows, "a column of another length");
     const bool alwaysThere = c == table.timeColumn() || table.columns()[c] == "a";
     for (std::size_t r = 0; r < rows; ++r) {
-      require(mask[r] == 0 || mask[r] == 1, "a mask that is not 0 or 1");
-      if (mask[r] == 1) require(std::isfinite(values[r]), "a present cell that is not finite");
-      else require(values[r] == 0.0 && !alwaysThere, "an empty cell where the column has none");
+      requireCsv(mask[r] == 0 || mask[r] == 1, "a mask that is not 0 or 1");
+      if (mask[r] == 1) requireCsv(std::isfinite(values[r]), "a present cell that is not finite");
+      else requireCsv(values[r] == 0.0 && !alwaysThere, "an empty cell where the column has none");
     }
   }
-  for (std::size_t r = 0; r < rows; ++r) require(table.values(table.timeColumn())[r] == times[r], "times() differs from t");
+  for (std::size_t r = 0; r < rows; ++r) requireCsv(table.values(table.timeColumn())[r] == times[r], "times() differs from t");
   mbobs::requireCoverage(table, times.front(), times.back());  // must not throw
   bool refused = false;
   try {
@@ -76,7 +76,7 @@ void check(const mbobs::CsvTable& table, const mbobs::CsvSchema& s) {
   } catch (const mbobs::InputError&) {
     refused = true;
   }
-  require(refused || !(times.back() + 1.0 > times.back()), "a log shorter than the interval was accepted");
+  requireCsv(refused || !(times.back() + 1.0 > times.back()), "a log shorter than the interval was accepted");
 }
 
 bool same(const mbobs::CsvTable& x, const mbobs::CsvTable& y) {
@@ -99,8 +99,8 @@ Outcome csvTable(std::string_view input) {
   if (openTable) check(*openTable, open);
   if (smallTable) check(*smallTable, small);
   // Allowing extra columns or raising limits never refuses more, nor reads differently.
-  if (strictTable) require(openTable && same(*strictTable, *openTable), "extra columns allowed changed the table");
-  if (smallTable) require(openTable && same(*smallTable, *openTable), "higher limits changed the table");
+  if (strictTable) requireCsv(openTable && same(*strictTable, *openTable), "extra columns allowed changed the table");
+  if (smallTable) requireCsv(openTable && same(*smallTable, *openTable), "higher limits changed the table");
   return strictTable ? Outcome::accepted : Outcome::rejected;
 }
 

@@ -14,9 +14,9 @@
 namespace mbobs_fuzz {
 namespace {
 
-const std::string kFile = "fuzz.json";
+const std::string kJsonFile = "fuzz.json";
 
-void require(bool condition, const std::string& what) {
+void requireExperiment(bool condition, const std::string& what) {
   if (!condition) throw Finding("experiment reader: " + what);
 }
 
@@ -26,19 +26,19 @@ Outcome experimentReader(std::string_view input) {
   using mbobs::runner::Experiment;
   Experiment experiment;
   try {
-    const nlohmann::json document = mbobs::parseStrictJson(std::string(input), kFile);
-    experiment = mbobs::runner::parseExperiment(document, kFile);
+    const nlohmann::json document = mbobs::parseStrictJson(std::string(input), kJsonFile);
+    experiment = mbobs::runner::parseExperiment(document, kJsonFile);
   } catch (const mbobs::InputError& e) {
     const std::string message = e.what();
-    require(message.rfind(kFile + ": ", 0) == 0, "a refusal that does not start with the file: " + message);
+    requireExperiment(message.rfind(kJsonFile + ": ", 0) == 0, "a refusal that does not start with the file: " + message);
     return Outcome::rejected;
   }
 
-  require(experiment.dt > 0.0 && experiment.duration >= experiment.dt * (1.0 - 1e-9), "dt or duration out of range");
-  require(experiment.steps() >= 1 && experiment.steps() <= 10'000'001, "steps() out of range");
-  require(!experiment.modelErrors.empty() && !experiment.sensorSets.empty() && !experiment.filters.empty(),
+  requireExperiment(experiment.dt > 0.0 && experiment.duration >= experiment.dt * (1.0 - 1e-9), "dt or duration out of range");
+  requireExperiment(experiment.steps() >= 1 && experiment.steps() <= 10'000'001, "steps() out of range");
+  requireExperiment(!experiment.modelErrors.empty() && !experiment.sensorSets.empty() && !experiment.filters.empty(),
           "an empty list was accepted");
-  for (const auto& set : experiment.sensorSets) require(!set.sensors.empty(), "an empty sensor set was accepted");
+  for (const auto& set : experiment.sensorSets) requireExperiment(!set.sensors.empty(), "an empty sensor set was accepted");
 
   // The resolved experiment (written into every manifest, compared by merge) is a valid experiment
   // file that resolves to itself, also after being written as text.
@@ -49,10 +49,10 @@ Outcome experimentReader(std::string_view input) {
   } catch (const mbobs::InputError& e) {
     throw Finding(std::string("experiment reader: the resolved experiment is refused: ") + e.what());
   }
-  require(again == resolved, "the resolved experiment resolves to something else: " + resolved.dump() + " vs " +
+  requireExperiment(again == resolved, "the resolved experiment resolves to something else: " + resolved.dump() + " vs " +
                                  again.dump());
   const std::string text = resolved.dump(2);
-  require(mbobs::parseStrictJson(text, "resolved.json") == resolved,
+  requireExperiment(mbobs::parseStrictJson(text, "resolved.json") == resolved,
           "the resolved experiment does not read back from its text");
   return Outcome::accepted;
 }

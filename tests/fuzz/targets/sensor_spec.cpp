@@ -10,7 +10,7 @@
 namespace mbobs_fuzz {
 namespace {
 
-void require(bool condition, const std::string& what) {
+void requireSpec(bool condition, const std::string& what) {
   if (!condition) throw Finding("sensor spec: " + what);
 }
 
@@ -22,17 +22,17 @@ Outcome sensorSpec(std::string_view input) {
     spec = mbobs::parseSensorSpec(std::string(input));
   } catch (const mbobs::InputError& e) {
     const std::string message = e.what();
-    require(message.rfind("sensor spec ", 0) == 0, "a refusal that does not quote the spec: " + message);
+    requireSpec(message.rfind("sensor spec ", 0) == 0, "a refusal that does not quote the spec: " + message);
     return Outcome::rejected;
   }
-  require(!spec.plugin.empty(), "an empty plugin name was accepted");
-  require(spec.parameters.is_object(), "parameters that are not an object");
+  requireSpec(!spec.plugin.empty(), "an empty plugin name was accepted");
+  requireSpec(spec.parameters.is_object(), "parameters that are not an object");
   const auto attach = spec.parameters.find("attach");
-  require(attach != spec.parameters.end() && attach->is_string() && !attach->get<std::string>().empty(),
+  requireSpec(attach != spec.parameters.end() && attach->is_string() && !attach->get<std::string>().empty(),
           "no attachment");
   // The parameters go to a plugin and into messages and manifests as JSON text.
   const std::string text = spec.parameters.dump();
-  require(nlohmann::json::parse(text) == spec.parameters, "the parameters do not read back from their text");
+  requireSpec(nlohmann::json::parse(text) == spec.parameters, "the parameters do not read back from their text");
   return Outcome::accepted;
 }
 
