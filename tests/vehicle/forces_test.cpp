@@ -30,8 +30,8 @@ void checkForceJacobians(const VehicleModel& model, std::uint32_t seed) {
       model.forces(s.q, x, t, Q);
       return Q;
     };
-    const Eigen::MatrixXd Kfd = -vt::centralJacobian(byPosition, s.q, 1e-7);
-    const Eigen::MatrixXd Cfd = -vt::centralJacobian(byVelocity, s.qp, 1e-6);
+    const Eigen::MatrixXd Kfd = -vt::jacobianFD(byPosition, s.q, 1e-7);
+    const Eigen::MatrixXd Cfd = -vt::jacobianFD(byVelocity, s.qp, 1e-6);
     INFO("trial " << trial << ": |K| = " << K.cwiseAbs().maxCoeff() << ", |C| = " << C.cwiseAbs().maxCoeff());
     CHECK(vt::relativeError(K, Kfd) < 1e-6);
     CHECK(vt::relativeError(C, Cfd) < 1e-6);
@@ -95,7 +95,7 @@ TEST_CASE("vehicle: at rest the forces are minus the gradient of the potential e
       out[0] = model.potentialEnergy(x);
       return out;
     };
-    const Eigen::VectorXd gradient = vt::centralJacobian(V, s.q, 1e-6).transpose();
+    const Eigen::VectorXd gradient = vt::jacobianFD(V, s.q, 1e-6).transpose();
     CHECK(vt::relativeError(Q, -gradient) < 1e-7);
   }
 }
