@@ -12,6 +12,7 @@
 #include "mbobs/runner/experiment.hpp"
 #include "mbobs/runner/grid.hpp"
 #include "mbobs/runner/instantiate.hpp"
+#include "support/address_sanitizer.hpp"
 
 namespace {
 using mbobs::runner::StudyFactory;
@@ -185,6 +186,12 @@ TEST_CASE("vehicle observer: with quasi_static_dofs the first GPS corrections no
 
 TEST_CASE("vehicle observer: errorEKF's covariance is within a few times the true error (NEES)",
           "[vehicle][observer][consistency]") {
+  if (MBOBS_ADDRESS_SANITIZER) {
+    // Two 8 s drives of the code paths the other drives of this file run: about 55 s under the
+    // sanitizers.
+    WARN("skipped under AddressSanitizer (the Release suite runs it)");
+    return;
+  }
   auto e = mbobs::runner::readExperimentFile(std::string(MBOBS_TEST_SOURCE_DIR) + "/configs/vehicle-parking-lot.json");
   e.duration = 8.0;
   StudyFactory factory(e, false);
@@ -239,6 +246,12 @@ TEST_CASE("vehicle observer: with the accelerometer's Jacobian through the dynam
 TEST_CASE("vehicle observer: through the 10 s GPS outage the error stays under 2 m and is back within "
           "the GPS sigma 2 s after the GPS returns",
           "[vehicle][observer][outage]") {
+  if (MBOBS_ADDRESS_SANITIZER) {
+    // 68 s of vehicle simulation: about 230 s under the sanitizers, a tenth of .ci/run's budget,
+    // for the code paths the shorter drives of this file run too.
+    WARN("skipped under AddressSanitizer (the Release suite runs it)");
+    return;
+  }
   // configs/vehicle-gps-outage.json: no GPS from 20 s to 30 s; its position σ is 0.5 m.
   for (int set : {0, 1}) {
     const auto r = drive(set, 34.0, 0.0, nlohmann::json::object(), "vehicle-gps-outage.json");
