@@ -143,6 +143,12 @@ TEST_CASE("vehicle observer: errorEKF on Hall + GPS estimates the heading and le
 
 TEST_CASE("vehicle observer: with the dynamic transition the corrections keep the tyre slip",
           "[vehicle][observer][transition]") {
+  if (MBOBS_ADDRESS_SANITIZER) {
+    // Two 8 s drives, about 70 s under the sanitizers; the dynamic transition's code runs there in
+    // linearisation_test.cpp.
+    WARN("skipped under AddressSanitizer (the Release suite runs it)");
+    return;
+  }
   const auto dynamic = drive(0, 8.0, 1.0, {{"transition", "dynamic"}, {"sensitivity_refresh_steps", 5}});
   const auto kinematic = drive(0, 8.0, 1.0, nlohmann::json::object());  // the shipped config: the reference's F
   const auto& d = dynamic.filter;
