@@ -31,6 +31,15 @@ void refusedText(const std::string& text, const std::vector<std::string>& parts)
   CHECK(box.files() == std::vector<std::string>{"bad.json"});
 }
 
+// smallStudy() with errorEKF's (filter 0's) parameters replaced by `parameters`, and where the
+// runner's message about them starts.
+json errorEkfWith(const json& parameters) {
+  json study = smallStudy();
+  study["filters"][0]["parameters"] = parameters;
+  return study;
+}
+const std::string kErrorEkfAt = "bad.json: /filters/0/parameters: filter 'errorEKF' on sensor set 'gyro coupler': ";
+
 json sensor(json study, const char* key, const json& value) {
   study["sensor_sets"][0]["sensors"][0][key] = value;
   return study;
@@ -230,68 +239,44 @@ TEST_CASE("errors: a filter parameter the filter refuses", "[runner][errors]") {
 }
 
 TEST_CASE("errors: an errorEKF option out of its choices", "[runner][errors]") {
-  const auto withParameters = [](const json& parameters) {
-    json study = smallStudy();
-    study["filters"][0]["parameters"] = parameters;
-    return study;
-  };
-  const std::string at = "bad.json: /filters/0/parameters: filter 'errorEKF' on sensor set 'gyro coupler': ";
-  refused(withParameters({{"update", "sequentail"}}),
-          {at, "parameters/update: expected \"batch\" or \"sequential\", got \"sequentail\""});
-  refused(withParameters({{"start_acceleration", "measured"}}),
-          {at, "parameters/start_acceleration: expected \"zero\" or \"given\", got \"measured\""});
-  refused(withParameters({{"correction", "second_order"}}),
-          {at, "parameters/correction: expected \"first_order\", \"projected\" or \"position_problem\", got \"second_order\""});
-  refused(withParameters({{"update", 1}}), {at, "parameters/update: expected a string, got number 1"});
+  refused(errorEkfWith({{"update", "sequentail"}}),
+          {kErrorEkfAt, "parameters/update: expected \"batch\" or \"sequential\", got \"sequentail\""});
+  refused(errorEkfWith({{"start_acceleration", "measured"}}),
+          {kErrorEkfAt, "parameters/start_acceleration: expected \"zero\" or \"given\", got \"measured\""});
+  refused(errorEkfWith({{"correction", "second_order"}}),
+          {kErrorEkfAt, "parameters/correction: expected \"first_order\", \"projected\" or \"position_problem\", got \"second_order\""});
+  refused(errorEkfWith({{"update", 1}}), {kErrorEkfAt, "parameters/update: expected a string, got number 1"});
 }
 
 TEST_CASE("errors: excluded_dofs that are not DOFs of the model", "[runner][errors]") {
-  const auto excluded = [](const json& list) {
-    json study = smallStudy();
-    study["filters"][0]["parameters"] = {{"excluded_dofs", list}};
-    return study;
-  };
-  const std::string at = "bad.json: /filters/0/parameters: filter 'errorEKF' on sensor set 'gyro coupler': ";
-  refused(excluded("x1"), {at, "parameters/excluded_dofs: expected an array of coordinate names, got string \"x1\""});
-  refused(excluded({1}), {at, "parameters/excluded_dofs/0: expected a coordinate name (string), got number 1"});
-  refused(excluded({"no_such"}), {at, "parameters/excluded_dofs/0: ", "no_such"});
-  refused(excluded({"x1"}), {at, "parameters/excluded_dofs/0: 'x1' is not an independent coordinate (DOF) of model 'fourbar'"});
-  refused(excluded({"theta"}), {at, "parameters/excluded_dofs: every DOF is excluded"});
+  refused(errorEkfWith({{"excluded_dofs", "x1"}}), {kErrorEkfAt, "parameters/excluded_dofs: expected an array of coordinate names, got string \"x1\""});
+  refused(errorEkfWith({{"excluded_dofs", {1}}}), {kErrorEkfAt, "parameters/excluded_dofs/0: expected a coordinate name (string), got number 1"});
+  refused(errorEkfWith({{"excluded_dofs", {"no_such"}}}), {kErrorEkfAt, "parameters/excluded_dofs/0: ", "no_such"});
+  refused(errorEkfWith({{"excluded_dofs", {"x1"}}}), {kErrorEkfAt, "parameters/excluded_dofs/0: 'x1' is not an independent coordinate (DOF) of model 'fourbar'"});
+  refused(errorEkfWith({{"excluded_dofs", {"theta"}}}), {kErrorEkfAt, "parameters/excluded_dofs: every DOF is excluded"});
 }
 
 TEST_CASE("errors: an errorEKF penalty that is not positive, or not for ALI3-P", "[runner][errors]") {
-  const auto withParameters = [](const json& parameters) {
-    json study = smallStudy();
-    study["filters"][0]["parameters"] = parameters;
-    return study;
-  };
-  const std::string at = "bad.json: /filters/0/parameters: filter 'errorEKF' on sensor set 'gyro coupler': ";
-  refused(withParameters({{"penalty", -1.0}}), {at, "parameters/penalty: expected a positive number, got -1"});
-  refused(withParameters({{"penalty", 1e10}, {"formulation", "matrixr"}}),
-          {at, "parameters/penalty: expected no penalty with \"formulation\": \"matrixr\" (the penalty α is ALI3-P's), got one"});
+  refused(errorEkfWith({{"penalty", -1.0}}), {kErrorEkfAt, "parameters/penalty: expected a positive number, got -1"});
+  refused(errorEkfWith({{"penalty", 1e10}, {"formulation", "matrixr"}}),
+          {kErrorEkfAt, "parameters/penalty: expected no penalty with \"formulation\": \"matrixr\" (the penalty α is ALI3-P's), got one"});
 }
 
 TEST_CASE("errors: an errorEKF transition out of its choices, a refresh without a linearisation, quasi_static_dofs without excluded DOFs", "[runner][errors]") {
-  const auto withParameters = [](const json& parameters) {
-    json study = smallStudy();
-    study["filters"][0]["parameters"] = parameters;
-    return study;
-  };
-  const std::string at = "bad.json: /filters/0/parameters: filter 'errorEKF' on sensor set 'gyro coupler': ";
-  refused(withParameters({{"transition", "linear"}}),
-          {at, "parameters/transition: expected \"kinematic\" or \"dynamic\", got \"linear\""});
-  refused(withParameters({{"sensitivity_refresh_steps", 5}}),
-          {at, "parameters/sensitivity_refresh_steps: expected no sensitivity_refresh_steps without \"transition\": "
+  refused(errorEkfWith({{"transition", "linear"}}),
+          {kErrorEkfAt, "parameters/transition: expected \"kinematic\" or \"dynamic\", got \"linear\""});
+  refused(errorEkfWith({{"sensitivity_refresh_steps", 5}}),
+          {kErrorEkfAt, "parameters/sensitivity_refresh_steps: expected no sensitivity_refresh_steps without \"transition\": "
                "\"dynamic\" or quasi_static_dofs (it paces their linearisation), got one"});
-  refused(withParameters({{"transition", "dynamic"}, {"sensitivity_refresh_steps", 0}}),
-          {at, "parameters/sensitivity_refresh_steps: expected an integer ≥ 1, got 0"});
-  refused(withParameters({{"transition", "dynamic"}, {"sensitivity_refresh_steps", 2.5}}),
-          {at, "parameters/sensitivity_refresh_steps: expected an integer, got number 2.5"});
-  refused(withParameters({{"quasi_static_dofs", {"theta"}}}),
-          {at, "parameters/quasi_static_dofs: expected excluded_dofs to move (the quasi-static response is that of the "
+  refused(errorEkfWith({{"transition", "dynamic"}, {"sensitivity_refresh_steps", 0}}),
+          {kErrorEkfAt, "parameters/sensitivity_refresh_steps: expected an integer ≥ 1, got 0"});
+  refused(errorEkfWith({{"transition", "dynamic"}, {"sensitivity_refresh_steps", 2.5}}),
+          {kErrorEkfAt, "parameters/sensitivity_refresh_steps: expected an integer, got number 2.5"});
+  refused(errorEkfWith({{"quasi_static_dofs", {"theta"}}}),
+          {kErrorEkfAt, "parameters/quasi_static_dofs: expected excluded_dofs to move (the quasi-static response is that of the "
                "excluded DOFs), got none"});
-  refused(withParameters({{"quasi_static_dofs", {"x1"}}}),
-          {at, "parameters/quasi_static_dofs/0: 'x1' is not an independent coordinate (DOF) of model 'fourbar'"});
+  refused(errorEkfWith({{"quasi_static_dofs", {"x1"}}}),
+          {kErrorEkfAt, "parameters/quasi_static_dofs/0: 'x1' is not an independent coordinate (DOF) of model 'fourbar'"});
 }
 
 TEST_CASE("errors: a gate_chi2 that is not positive, or on a filter without gates", "[runner][errors]") {

@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "dof_names.hpp"
 #include "error_ekf.hpp"
 #include "mbobs/dynamics.hpp"
 #include "mbobs/estimation.hpp"
@@ -15,6 +16,7 @@
 #include "mbobs/runner/grid.hpp"
 #include "mbobs/runner/instantiate.hpp"
 #include "mbobs/model.hpp"
+#include "support/finite_difference.hpp"
 
 namespace {
 using mbobs::runner::StudyFactory;
@@ -44,16 +46,17 @@ Eigen::VectorXd stepped(const mbobs::Model& model, const Eigen::VectorXd& q, con
   return out;
 }
 
-// (q, q̇) with independent coordinate k moved by dz and independent velocity k by dzp, the
-// dependent ones from the position and velocity problems.
-void perturbed(mbobs::Kinematics& kinematics, const mbobs::Model& model, const mbobs::State& base, int k, double dz,
-               double dzp, Eigen::VectorXd& q, Eigen::VectorXd& qp) {
+// (q, q̇) of `base` with the independent coordinates moved by dz and the independent velocities
+// by dzp (f each, in independentIndices() order), the dependent ones from the position and
+// velocity problems.
+void moved(mbobs::Kinematics& kinematics, const mbobs::Model& model, const mbobs::State& base,
+           const Eigen::VectorXd& dz, const Eigen::VectorXd& dzp, Eigen::VectorXd& q, Eigen::VectorXd& qp) {
   const auto& ind = model.independentIndices();
   Eigen::VectorXd zp(static_cast<Eigen::Index>(ind.size()));
   mbobs::gather(base.qp, ind, zp);
+  zp += dzp;
   q = base.q;
-  q[ind[static_cast<std::size_t>(k)]] += dz;
-  zp[k] += dzp;
+  mbobs::scatterAdd(dz, ind, q);
   kinematics.setTime(base.t);
   REQUIRE(kinematics.solvePosition(q, false).converged);
   qp.resize(q.size());
@@ -122,21 +125,24 @@ TEST_CASE("vehicle observer: the dynamic transition is the linearised ALI3-P ste
   const mbobs::State base = filter.estimate();
   const double penalty = filter.resolvedParameters().at("penalty").get<double>();
   mbobs::Kinematics kinematics(*bad);
-  Eigen::MatrixXd differenced(e2, e2);
-  Eigen::VectorXd qPlus, qpPlus, qMinus, qpMinus;
-  for (Eigen::Index c = 0; c < e2; ++c) {
-    const int k = estimated[static_cast<std::size_t>(c % ne)];
-    const bool velocity = c >= ne;
-    const double h = velocity ? 1e-4 : 1e-5;  // m/s or rad/s; m or rad
-    perturbed(kinematics, *bad, base, k, velocity ? 0.0 : h, velocity ? h : 0.0, qPlus, qpPlus);
-    perturbed(kinematics, *bad, base, k, velocity ? 0.0 : -h, velocity ? -h : 0.0, qMinus, qpMinus);
-    const Eigen::VectorXd column = (stepped(*bad, qPlus, qpPlus, base.t, e.dt, penalty) -
-                                    stepped(*bad, qMinus, qpMinus, base.t, e.dt, penalty)) / (2.0 * h);
+  // δ = [δz; δż] of the estimated DOFs → their (z, ż) after one step.
+  const auto stepMap = [&](const Eigen::VectorXd& delta) {
+    Eigen::VectorXd dz = Eigen::VectorXd::Zero(f), dzp = Eigen::VectorXd::Zero(f), q, qp;
     for (Eigen::Index r = 0; r < ne; ++r) {
-      differenced(r, c) = column[estimated[static_cast<std::size_t>(r)]];
-      differenced(ne + r, c) = column[f + estimated[static_cast<std::size_t>(r)]];
+      dz[estimated[static_cast<std::size_t>(r)]] = delta[r];
+      dzp[estimated[static_cast<std::size_t>(r)]] = delta[ne + r];
     }
-  }
+    moved(kinematics, *bad, base, dz, dzp, q, qp);
+    const Eigen::VectorXd next = stepped(*bad, q, qp, base.t, e.dt, penalty);
+    Eigen::VectorXd out(e2);
+    for (Eigen::Index r = 0; r < ne; ++r) {
+      out[r] = next[estimated[static_cast<std::size_t>(r)]];
+      out[ne + r] = next[f + estimated[static_cast<std::size_t>(r)]];
+    }
+    return out;
+  };
+  // 1e-5 (m, rad, m/s, rad/s): well above the Newton tolerance's 1e-10 m (5e-8 m/s in q̇).
+  const Eigen::MatrixXd differenced = mbobs_test::jacobianFD(stepMap, Eigen::VectorXd::Zero(e2), 1e-5);
   Eigen::MatrixXd kinematic = Eigen::MatrixXd::Identity(e2, e2);
   kinematic.topRightCorner(ne, ne).diagonal().setConstant(e.dt);
   const Eigen::MatrixXd& dynamic = filter.transition();
@@ -163,11 +169,7 @@ TEST_CASE("vehicle observer: the dynamic transition is the linearised ALI3-P ste
     withList.initialize(listed);
     for (std::size_t i = 0; i < 5; ++i) withList.step(run.readings[i]);
     for (const auto& name : kinematicOnly) {
-      const int dof = bad->coordinateIndex(name.get<std::string>());
-      int position = -1;  // of the DOF in independentIndices()
-      for (int j = 0; j < f; ++j)
-        if (bad->independentIndices()[static_cast<std::size_t>(j)] == dof) position = j;
-      REQUIRE(position >= 0);
+      const int position = mbobs::filters::dofPosition(*bad, name.get<std::string>(), "test");
       const int column = layout.position[static_cast<std::size_t>(position)];
       CHECK(withList.transition().col(column).bottomRows(ne).isZero());
       CHECK(differenced.col(column).bottomRows(ne).norm() > 1.0);  // what the list leaves out
@@ -198,17 +200,14 @@ TEST_CASE("vehicle observer: with quasi_static_dofs a correction of x, y keeps t
   REQUIRE(loads.size() == 4);
   const mbobs::State base = filter.estimate();
   mbobs::Kinematics kinematics(*bad);
-  const auto& ind = bad->independentIndices();
+  const int x = mbobs::filters::dofPosition(*bad, "x", "test");
   const auto tyreLoads = [&](double dx, bool follow) {
-    Eigen::VectorXd q = base.q, qp(base.q.size()), zp(f), y(static_cast<Eigen::Index>(names.size()));
-    mbobs::gather(base.qp, ind, zp);
-    q[bad->coordinateIndex("x")] += dx;
+    Eigen::VectorXd dz = Eigen::VectorXd::Zero(f), q, qp, y(static_cast<Eigen::Index>(names.size()));
+    dz[x] = dx;
     if (follow)
       for (std::size_t a = 0; a < excluded.size(); ++a)
-        q[ind[static_cast<std::size_t>(excluded[a])]] += response(static_cast<Eigen::Index>(a), 0) * dx;
-    kinematics.setTime(base.t);
-    REQUIRE(kinematics.solvePosition(q, false).converged);
-    kinematics.solveVelocity(zp, qp);
+        dz[excluded[a]] = response(static_cast<Eigen::Index>(a), 0) * dx;
+    moved(kinematics, *bad, base, dz, Eigen::VectorXd::Zero(f), q, qp);
     bad->outputs(q, qp, base.qpp, base.t, y);
     Eigen::VectorXd out(4);
     for (std::size_t k = 0; k < 4; ++k) out[static_cast<Eigen::Index>(k)] = y[loads[k]];
