@@ -1,21 +1,30 @@
 // ALI3-P on the sparse path: the same iteration as ali3p.cpp (spec §3.5), with Φq, M, K, C on
 // the model's sparsity patterns and the tangent matrix
 //   T = M + Δt/2·C + Δt²/4·(K + α Φqᵀ Φq)
-// assembled on a fixed pattern and factorized by sparse Cholesky (CHOLMOD). T is symmetric
-// positive definite when M and C are symmetric positive semi-definite, K is symmetric and small
-// against the other terms, and no direction is both massless and unconstrained (the angle
-// coordinates are tied by their constraints); the sparse path uses the symmetric parts of K and
-// C (SparseEvaluation::forceJacobians forms them) and takes M's symmetry on trust (it reads one
-// triangle of each).
+// assembled on a fixed pattern and factorized by one of two sparse direct solvers:
+//  - LU (KLU) of the full T, for a model whose K or C is unsymmetric (the vehicle's tyres: slip
+//    forces depend on velocities and positions in no symmetric way). Newton then converges
+//    quadratically.
+//  - Cholesky (CHOLMOD) for a model that declares K and C symmetric
+//    (Model::hasSymmetricForceJacobians), half the work of LU. T is then symmetric positive
+//    definite when M and C are positive semi-definite, K is small against the other terms, and
+//    no direction is both massless and unconstrained. Forced on a model with unsymmetric K, C
+//    (Ali3pOptions::sparseTangent), it factorizes T of their symmetric parts: a quasi-Newton
+//    iteration that converges only linearly (the vehicle: 3.39 iterations a step against 3.03
+//    with LU, docs/performance.md).
+// The mass-orthogonal projections use the same W = M + Δt/2·C + Δt²/4·K as the tangent. M's
+// symmetry is taken on trust (a pattern may list one triangle of it).
 //
 // Symbolic work once per stepper (patterns, the fill-reducing ordering and the factor's
 // structure, the map from each term to its slot of T); per Newton iteration only the numeric
 // refactorization.
+#include <algorithm>
 #include <set>
 
 #include "mbobs/dynamics.hpp"
 #include "mbobs/linear_solver.hpp"
 #include "sparse_evaluation.hpp"
+#include "sparse_lu.hpp"
 
 namespace mbobs {
 namespace {
@@ -35,48 +44,28 @@ public:
     damping_.resize(static_cast<Eigen::Index>(F.size()));
     if (model.hasConstantMassMatrix()) evaluation_.massMatrix(Eigen::VectorXd::Zero(n), mass_);
 
-    // The pattern of T: M, K/C and, row by row of Φq, every pair of its entries.
-    std::vector<std::pair<int, int>> entries;
-    for (std::size_t k = 0; k < Mp.size(); ++k) entries.emplace_back(Mp.row[k], Mp.col[k]);
-    for (std::size_t k = 0; k < F.size(); ++k) entries.emplace_back(F.row[k], F.col[k]);
     rowEntries_.assign(static_cast<std::size_t>(m), {});
     for (std::size_t k = 0; k < J.size(); ++k) rowEntries_[static_cast<std::size_t>(J.row[k])].push_back(static_cast<int>(k));
-    for (const auto& row : rowEntries_)
-      for (std::size_t a = 0; a < row.size(); ++a)
-        for (std::size_t b = a; b < row.size(); ++b)
-          entries.emplace_back(J.col[static_cast<std::size_t>(row[a])], J.col[static_cast<std::size_t>(row[b])]);
-    tangent_ = makeCholmodSolver(n, entries);
+    using Choice = Ali3pOptions::SparseTangent;
+    lu_ = options.sparseTangent == Choice::lu ||
+          (options.sparseTangent == Choice::automatic && !model.hasSymmetricForceJacobians());
+    if (lu_)
+      buildLuTangent(n);
+    else
+      buildCholeskyTangent(n);
 
-    // Where each term goes. A symmetric matrix listed in both triangles contributes each pair
-    // once (from its upper entry); one listed in a single triangle contributes what it lists.
-    auto slotsOf = [&](const SparsityPattern& p) {
-      std::set<std::pair<int, int>> present;
-      for (std::size_t k = 0; k < p.size(); ++k) present.emplace(p.row[k], p.col[k]);
-      std::vector<int> slots(p.size(), -1);
-      for (std::size_t k = 0; k < p.size(); ++k) {
-        const int r = p.row[k], c = p.col[k];
-        if (r <= c || present.count({c, r}) == 0) slots[k] = tangent_->slot(r, c);
-      }
-      return slots;
-    };
-    massSlots_ = slotsOf(Mp);
-    forceSlots_ = slotsOf(F);
-    for (const auto& row : rowEntries_)
-      for (std::size_t a = 0; a < row.size(); ++a)
-        for (std::size_t b = a; b < row.size(); ++b) {
-          pairSlot_.push_back(tangent_->slot(J.col[static_cast<std::size_t>(row[a])],
-                                             J.col[static_cast<std::size_t>(row[b])]));
-          pairFirst_.push_back(row[a]);
-          pairSecond_.push_back(row[b]);
-        }
-
-    // One numeric factorization and one solve now (with the identity on T's pattern), so that
-    // CHOLMOD allocates the factor's values and its solve workspaces here, not in the first step.
-    std::fill_n(tangent_->values(), tangent_->entryCount(), 0.0);
-    for (int i = 0; i < n; ++i) tangent_->values()[tangent_->slot(i, i)] = 1.0;
-    tangent_->factorize();
-    Eigen::VectorXd warm = Eigen::VectorXd::Zero(n);
-    tangent_->solve(warm, warm);
+    // Cholesky: one numeric factorization and one solve now (with the identity on T's pattern),
+    // so that CHOLMOD allocates the factor's values and its solve workspaces here, not in the
+    // first step. Not for LU: KLU would keep the identity's pivot sequence and judge every later
+    // refactorization against the identity's pivot ratio; its first factorization, with
+    // pivoting, is the first Newton iteration's.
+    if (!lu_) {
+      std::fill_n(tangentValues(), tangentEntries(), 0.0);
+      for (int i = 0; i < n; ++i) tangentValues()[diagonalSlot_[static_cast<std::size_t>(i)]] = 1.0;
+      factorizeTangent();
+      Eigen::VectorXd warm = Eigen::VectorXd::Zero(n);
+      solveTangent(warm, warm);
+    }
 
     phi_.resize(m);
     lambda_ = Eigen::VectorXd::Zero(m);
@@ -137,15 +126,15 @@ public:
       if (driven) phi_ -= b_;
       model_.forces(s.q, s.qp, tNew, Q_);
       Q_ += extra_;
-      evaluation_.forceJacobians(s.q, s.qp, tNew, stiffness_, damping_);
+      evaluation_.forceJacobians(s.q, s.qp, tNew, stiffness_, damping_, !lu_);
       multiplierForce_ = alpha * phi_ + lambda_;
       residual_ = -Q_;
       detail::multiplyAdd(Mp, mass_, s.qpp, 1.0, residual_);
       detail::multiplyTransposeAdd(J, jacobian_, multiplierForce_, 1.0, residual_);
       residual_ *= h2;
       assembleTangent(dt);
-      tangent_->factorize();
-      tangent_->solve(residual_, delta_);
+      factorizeTangent();
+      solveTangent(residual_, delta_);
       s.q -= delta_;
       s.qp = (2.0 / dt) * s.q + qpHat_;
       s.qpp = (4.0 / (dt * dt)) * s.q + qppHat_;
@@ -170,7 +159,7 @@ public:
     for (int pass = 0; pass < options_.maxProjections; ++pass) {
       applyW(s.qp);
       if (driven) detail::multiplyTransposeAdd(J, jacobian_, bDot_, h2 * alpha, work_);  // Φt = −ḃ
-      tangent_->solve(work_, s.qp);
+      solveTangent(work_, s.qp);
       constraintResidual_.setZero();
       detail::multiplyAdd(J, jacobian_, s.qp, 1.0, constraintResidual_);
       if (driven) constraintResidual_ -= bDot_;
@@ -181,7 +170,7 @@ public:
     for (int pass = 0; pass < options_.maxProjections; ++pass) {
       applyW(s.qpp);
       detail::multiplyTransposeAdd(J, jacobian_, velocityTerm_, -h2 * alpha, work_);
-      tangent_->solve(work_, s.qpp);
+      solveTangent(work_, s.qpp);
       constraintResidual_ = velocityTerm_;
       detail::multiplyAdd(J, jacobian_, s.qpp, 1.0, constraintResidual_);
       if (constraintResidual_.lpNorm<Eigen::Infinity>() <= options_.projectionTolerance) break;
@@ -192,13 +181,102 @@ public:
   }
 
 private:
+  // The pattern of T: M, K/C and, row by row of Φq, every pair of its entries. Cholesky stores
+  // one triangle: a symmetric matrix listed in both triangles contributes each pair once (from
+  // its upper entry), one listed in a single triangle contributes what it lists.
+  void buildCholeskyTangent(int n) {
+    const auto& J = evaluation_.jacobianPattern();
+    const auto& Mp = evaluation_.massPattern();
+    const auto& F = evaluation_.forcePattern();
+    std::vector<std::pair<int, int>> entries;
+    for (std::size_t k = 0; k < Mp.size(); ++k) entries.emplace_back(Mp.row[k], Mp.col[k]);
+    for (std::size_t k = 0; k < F.size(); ++k) entries.emplace_back(F.row[k], F.col[k]);
+    forEachPair(false, [&](int a, int b) { entries.emplace_back(J.col[static_cast<std::size_t>(a)], J.col[static_cast<std::size_t>(b)]); });
+    cholesky_ = makeCholmodSolver(n, entries);
+    auto slotsOf = [&](const SparsityPattern& p) {
+      std::set<std::pair<int, int>> present;
+      for (std::size_t k = 0; k < p.size(); ++k) present.emplace(p.row[k], p.col[k]);
+      std::vector<int> slots(p.size(), -1);
+      for (std::size_t k = 0; k < p.size(); ++k) {
+        const int r = p.row[k], c = p.col[k];
+        if (r <= c || present.count({c, r}) == 0) slots[k] = cholesky_->slot(r, c);
+      }
+      return slots;
+    };
+    massSlots_ = slotsOf(Mp);
+    massMirrorSlots_.assign(Mp.size(), -1);
+    forceSlots_ = slotsOf(F);
+    forEachPair(false, [&](int a, int b) {
+      pairSlot_.push_back(cholesky_->slot(J.col[static_cast<std::size_t>(a)], J.col[static_cast<std::size_t>(b)]));
+      pairFirst_.push_back(a);
+      pairSecond_.push_back(b);
+    });
+    for (int i = 0; i < n; ++i) diagonalSlot_.push_back(cholesky_->slot(i, i));
+  }
+
+  // LU stores every entry: M mirrored where its pattern lists one triangle, K and C as they
+  // are (their pattern lists both triangles), each ordered pair of a row of Φq.
+  void buildLuTangent(int n) {
+    const auto& J = evaluation_.jacobianPattern();
+    const auto& Mp = evaluation_.massPattern();
+    const auto& F = evaluation_.forcePattern();
+    std::set<std::pair<int, int>> mass, entries;
+    for (std::size_t k = 0; k < Mp.size(); ++k) mass.emplace(Mp.row[k], Mp.col[k]);
+    for (const auto& [r, c] : mass) {
+      entries.emplace(r, c);
+      entries.emplace(c, r);
+    }
+    for (std::size_t k = 0; k < F.size(); ++k) entries.emplace(F.row[k], F.col[k]);
+    forEachPair(true, [&](int a, int b) { entries.emplace(J.col[static_cast<std::size_t>(a)], J.col[static_cast<std::size_t>(b)]); });
+    for (int i = 0; i < n; ++i) entries.emplace(i, i);
+    luSolver_ = std::make_unique<detail::SparseLu>(n, std::vector<std::pair<int, int>>(entries.begin(), entries.end()));
+    for (std::size_t k = 0; k < Mp.size(); ++k) {
+      const int r = Mp.row[k], c = Mp.col[k];
+      massSlots_.push_back(luSolver_->slot(r, c));
+      massMirrorSlots_.push_back(r != c && mass.count({c, r}) == 0 ? luSolver_->slot(c, r) : -1);
+    }
+    for (std::size_t k = 0; k < F.size(); ++k) forceSlots_.push_back(luSolver_->slot(F.row[k], F.col[k]));
+    forEachPair(true, [&](int a, int b) {
+      pairSlot_.push_back(luSolver_->slot(J.col[static_cast<std::size_t>(a)], J.col[static_cast<std::size_t>(b)]));
+      pairFirst_.push_back(a);
+      pairSecond_.push_back(b);
+    });
+    for (int i = 0; i < n; ++i) diagonalSlot_.push_back(luSolver_->slot(i, i));
+  }
+
+  // Calls visit(a, b) for the pairs of Φq entries of every row: a ≤ b, or (ordered) all of them.
+  template <class Visit>
+  void forEachPair(bool ordered, Visit visit) const {
+    for (const auto& row : rowEntries_)
+      for (std::size_t a = 0; a < row.size(); ++a)
+        for (std::size_t b = ordered ? 0 : a; b < row.size(); ++b) visit(row[a], row[b]);
+  }
+
+  double* tangentValues() { return lu_ ? luSolver_->values() : cholesky_->values(); }
+  int tangentEntries() const { return lu_ ? luSolver_->entryCount() : cholesky_->entryCount(); }
+  void factorizeTangent() {
+    if (lu_)
+      luSolver_->factorize();
+    else
+      cholesky_->factorize();
+  }
+  // x = T⁻¹ b; x and b may alias.
+  void solveTangent(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+    if (!lu_) return cholesky_->solve(b, x);
+    if (&x != &b) x = b;
+    luSolver_->solve(x.data());
+  }
+
   void assembleTangent(double dt) {
     const double h2 = 0.25 * dt * dt;
     const double penalty = h2 * options_.penalty;
-    double* T = tangent_->values();
-    std::fill_n(T, tangent_->entryCount(), 0.0);
-    for (std::size_t k = 0; k < massSlots_.size(); ++k)
-      if (massSlots_[k] >= 0) T[massSlots_[k]] += mass_[static_cast<Eigen::Index>(k)];
+    double* T = tangentValues();
+    std::fill_n(T, tangentEntries(), 0.0);
+    for (std::size_t k = 0; k < massSlots_.size(); ++k) {
+      const double value = mass_[static_cast<Eigen::Index>(k)];
+      if (massSlots_[k] >= 0) T[massSlots_[k]] += value;
+      if (massMirrorSlots_[k] >= 0) T[massMirrorSlots_[k]] += value;
+    }
     for (std::size_t k = 0; k < forceSlots_.size(); ++k)
       if (forceSlots_[k] >= 0)
         T[forceSlots_[k]] += 0.5 * dt * damping_[static_cast<Eigen::Index>(k)] +
@@ -210,9 +288,11 @@ private:
   const Model& model_;
   Ali3pOptions options_;
   detail::SparseEvaluation evaluation_;
-  std::unique_ptr<SparseSpdSolver> tangent_;
+  bool lu_ = false;  ///< T factorized by LU (else Cholesky)
+  std::unique_ptr<SparseSpdSolver> cholesky_;
+  std::unique_ptr<detail::SparseLu> luSolver_;
   std::vector<std::vector<int>> rowEntries_;  ///< pattern entries of Φq, by row
-  std::vector<int> massSlots_, forceSlots_, pairSlot_, pairFirst_, pairSecond_;
+  std::vector<int> massSlots_, massMirrorSlots_, forceSlots_, pairSlot_, pairFirst_, pairSecond_, diagonalSlot_;
   Eigen::VectorXd jacobian_, mass_, stiffness_, damping_;
   Eigen::VectorXd phi_, lambda_, previousAcceleration_, Q_, extra_, residual_, delta_, qpHat_,
       qppHat_, work_, velocityTerm_, multiplierForce_, constraintResidual_, b_, bDot_, bDdot_;

@@ -102,6 +102,9 @@ public:
   void drivingTerms(double t, VectorRef b, VectorRef bDot, VectorRef bDdot) const override {
     call("Model::drivingTerms", [&] { inner_->drivingTerms(t, b, bDot, bDdot); });
   }
+  bool hasSymmetricForceJacobians() const override {
+    return call("Model::hasSymmetricForceJacobians", [&] { return inner_->hasSymmetricForceJacobians(); });
+  }
   bool hasSparseStructure() const override {
     return call("Model::hasSparseStructure", [&] { return inner_->hasSparseStructure(); });
   }

@@ -74,7 +74,7 @@ void SparseEvaluation::massMatrix(ConstVectorRef q, VectorRef values) {
 }
 
 void SparseEvaluation::forceJacobians(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef k,
-                                      VectorRef c) {
+                                      VectorRef c, bool symmetrize) {
   if (native_) {
     model_.forceJacobianValues(q, qp, t, k, c);
   } else {
@@ -82,6 +82,7 @@ void SparseEvaluation::forceJacobians(ConstVectorRef q, ConstVectorRef qp, doubl
     pick(force_, denseNN_, k);
     pick(force_, denseNN2_, c);
   }
+  if (!symmetrize) return;
   // Symmetric parts: each pair (r, c), (c, r) gets its mean (a no-op on symmetric K and C).
   for (std::size_t e = 0; e < forceTranspose_.size(); ++e) {
     const auto t2 = static_cast<Eigen::Index>(forceTranspose_[e]);

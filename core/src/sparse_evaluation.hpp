@@ -22,10 +22,11 @@ public:
   void jacobian(ConstVectorRef q, VectorRef values);
   void jacobianDot(ConstVectorRef q, ConstVectorRef v, VectorRef values);
   void massMatrix(ConstVectorRef q, VectorRef values);
-  /// The SYMMETRIC PARTS ½(K + Kᵀ), ½(C + Cᵀ) on forcePattern(): the sparse ALI3-P tangent is
-  /// a Cholesky factorization that reads one triangle, and its mass-orthogonal projections must
-  /// use the same W as the tangent (a quasi-Newton iteration for a model with unsymmetric K, C).
-  void forceJacobians(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef k, VectorRef c);
+  /// K and C on forcePattern(), with `symmetrize` their SYMMETRIC PARTS ½(K + Kᵀ), ½(C + Cᵀ):
+  /// the sparse ALI3-P's Cholesky tangent reads one triangle, and its mass-orthogonal
+  /// projections must use the same W as the tangent (a quasi-Newton iteration for a model with
+  /// unsymmetric K, C); its LU tangent takes them as they are.
+  void forceJacobians(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef k, VectorRef c, bool symmetrize = true);
 
 private:
   const Model& model_;

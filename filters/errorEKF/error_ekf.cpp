@@ -192,9 +192,14 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   Hfull_.resize(p, 2 * f);
   H_.resize(p, 2 * e);
   hzpp_.resize(p, f);
-  hq_.resize(p, n);
-  hqp_.resize(p, n);
-  hqpp_.resize(p, n);
+  // Rows of sensors without a reading keep their last values (SensorSet::jacobians with a
+  // mask): zero until first written.
+  hq_ = Eigen::MatrixXd::Zero(p, n);
+  hqp_ = Eigen::MatrixXd::Zero(p, n);
+  hqpp_ = Eigen::MatrixXd::Zero(p, n);
+  Hfull_.setZero();
+  H_.setZero();
+  hzpp_.setZero();
   scratch_.resize(2 * e, 2 * e);
   F_ = Eigen::MatrixXd::Identity(2 * e, 2 * e);
   F_.topRightCorner(e, e).diagonal().setConstant(dt_);
@@ -219,6 +224,15 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   zp_.resize(f);
   dq_.resize(n);
   health_ = {};
+}
+
+bool ErrorEkf::readingsSeeDependentCoordinates(const Eigen::Array<bool, Eigen::Dynamic, 1>& available) const {
+  for (Eigen::Index c = 0; c < available.size(); ++c) {
+    if (!available[c]) continue;
+    for (const int d : model_->dependentIndices())
+      if (hq_(c, d) != 0.0 || hqp_(c, d) != 0.0 || hqpp_(c, d) != 0.0) return true;
+  }
+  return false;
 }
 
 void ErrorEkf::buildTransition() {
@@ -343,19 +357,16 @@ void ErrorEkf::step(const Measurement& measurement) {
     P_ += Qd_;
   }
   if (heading_.active()) heading_.predict(P_, state_, ind, dt_);
-  // 3. Update with the readings at this instant, linearised at the predicted state. Without
-  // acceleration sensors only R and ∂q̇/∂z enter H (the ∂q̈ terms are multiplied by hq̈ = 0).
+  // 3. Update with the readings at this instant, linearised at the predicted state; only the
+  // sensors with a reading are evaluated. Without acceleration sensors only R and ∂q̇/∂z enter
+  // H (the ∂q̈ terms are multiplied by hq̈ = 0).
   dx_.setZero();
   update_->clear();
   if (measurement.any()) {
     if (timing) lap(mark, phases_.update);
-    if (accelerationSensors_)
-      derivatives_->compute(state_.q, state_.qp, state_.qpp, state_.t);
-    else
-      derivatives_->computeVelocityLevel(state_.q, state_.qp, state_.t);
-    sensors_->measure(state_.q, state_.qp, state_.qpp, predicted_);
-    sensors_->jacobians(state_.q, state_.qp, state_.qpp, hq_, hqp_, hqpp_);
-    derivatives_->independentJacobians(hq_, hqp_, hqpp_, Hfull_.leftCols(f), Hfull_.rightCols(f), hzpp_);
+    const auto& available = measurement.available;
+    sensors_->measure(state_.q, state_.qp, state_.qpp, predicted_, available);
+    sensors_->jacobians(state_.q, state_.qp, state_.qpp, hq_, hqp_, hqpp_, available);
     // The dynamic transition and the quasi-static response are refreshed from the sensitivity
     // at this predicted state: at every step that evaluates it for the acceleration readings,
     // else every n-th reading step.
@@ -363,6 +374,24 @@ void ErrorEkf::step(const Measurement& measurement) {
     const bool refresh =
         linearised && (dynamicAcceleration_ || ++readingStepsSinceSensitivity_ >= sensitivityRefresh_ ||
                        (!quasiStaticColumns_.empty() && quasiStatic_.size() == 0));
+    // R and ∂q̇/∂z (and ∂q̈/∂z) are needed by readings that see a dependent coordinate, by the
+    // sensitivity, and by the corrections through R. Readings of independent coordinates alone
+    // (a vehicle's wheel Hall sensors) need none of them: R's independent rows are the identity
+    // and those of ∂q̇/∂z, ∂q̈/∂z are zero, so H is the sensors' own independent columns, exactly.
+    if (dynamicAcceleration_ || refresh || !positionProblemCorrection_ || readingsSeeDependentCoordinates(available)) {
+      if (accelerationSensors_)
+        derivatives_->compute(state_.q, state_.qp, state_.qpp, state_.t);
+      else
+        derivatives_->computeVelocityLevel(state_.q, state_.qp, state_.t);
+      derivatives_->independentJacobians(hq_, hqp_, hqpp_, Hfull_.leftCols(f), Hfull_.rightCols(f), hzpp_);
+    } else {
+      for (int k = 0; k < f; ++k) {
+        const auto j = static_cast<Eigen::Index>(ind[static_cast<std::size_t>(k)]);
+        Hfull_.col(k) = hq_.col(j);
+        Hfull_.col(f + k) = hqp_.col(j);
+        hzpp_.col(k) = hqpp_.col(j);
+      }
+    }
     if (dynamicAcceleration_ || refresh) sensitivity_.compute(state_.q, state_.qp, state_.t, derivatives_->R());
     if (refresh) {
       if (dynamicTransition_) buildTransition();

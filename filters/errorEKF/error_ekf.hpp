@@ -113,6 +113,8 @@ private:
   Eigen::MatrixXd F_, transitionLhs_, transitionRhs_;
   Eigen::PartialPivLU<Eigen::MatrixXd> transitionLu_;
   void buildTransition();
+  // Whether an available reading's Jacobian has a non-zero in a dependent coordinate's column.
+  bool readingsSeeDependentCoordinates(const Eigen::Array<bool, Eigen::Dynamic, 1>& available) const;
   // "quasi_static_dofs": positions in the error state's DOF block of the driving DOFs, the
   // excluded DOFs (positions in independentIndices()), and −K̄_EE⁻¹K̄_Ej.
   std::vector<int> quasiStaticColumns_, excludedDofs_;

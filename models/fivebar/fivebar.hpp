@@ -60,6 +60,7 @@ public:
   void constraintVelocityJacobian(ConstVectorRef q, ConstVectorRef qp,
                                   MatrixRef out) const override;
   void forces(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef Q) const override;
+  bool hasSymmetricForceJacobians() const override { return true; }  // gravity and constant torques
   void forceJacobians(ConstVectorRef q, ConstVectorRef qp, double t, MatrixRef K,
                       MatrixRef C) const override;
   /// Gravity only, as the reference (the constant torques' work is not included).

@@ -48,6 +48,7 @@ public:
                                           VectorRef out) const override;
   void velocityTermJacobian(ConstVectorRef q, ConstVectorRef qp, MatrixRef out) const override;
   void forces(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef Q) const override;
+  bool hasSymmetricForceJacobians() const override { return true; }  // gravity and a crank damper
   void forceJacobians(ConstVectorRef q, ConstVectorRef qp, double t, MatrixRef K,
                       MatrixRef C) const override;
   double potentialEnergy(ConstVectorRef q) const override;

@@ -83,6 +83,7 @@ public:
   std::unique_ptr<Model> withErrors(const ModelErrors& errors) const override;
 
   bool hasSparseStructure() const override { return true; }
+  bool hasSymmetricForceJacobians() const override { return true; }  // gravity, joint springs and dampers
   SparsityPattern constraintJacobianPattern() const override;
   SparsityPattern massMatrixPattern() const override;
   SparsityPattern forceJacobianPattern() const override;

@@ -1,7 +1,8 @@
-// ALI3-P on the sparse path (tangent matrix on the model's patterns, CHOLMOD) gives the same
-// trajectory as on the dense path (dense LU): on the linkages, which use the dense fallbacks of
-// the sparse structure, and on the chains, which provide their own; and "auto" picks dense on
-// the linkages.
+// ALI3-P on the sparse path (tangent matrix on the model's patterns, CHOLMOD, since these models
+// declare symmetric K and C) gives the same trajectory as on the dense path (dense LU): on the
+// linkages, which use the dense fallbacks of the sparse structure, and on the chains, which
+// provide their own; and "auto" picks dense on the linkages. The vehicle's LU tangent:
+// tests/vehicle/dynamics_test.cpp.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -35,6 +36,21 @@ double maxDifference(const mbobs::Model& model, const mbobs::State& initialA, co
   return (x.q - y.q).lpNorm<Eigen::Infinity>();
 }
 
+// A model that declares symmetric K and C (the sparse tangent then is a Cholesky factorization)
+// has them, at its initial state and at a state moved off it.
+void checkDeclaredSymmetry(const mbobs::Model& model, const mbobs::State& initial) {
+  REQUIRE(model.hasSymmetricForceJacobians());
+  const auto n = static_cast<Eigen::Index>(model.coordinateCount());
+  Eigen::MatrixXd K(n, n), C(n, n);
+  for (double shift : {0.0, 0.3}) {
+    const Eigen::VectorXd q = initial.q.array() + shift;
+    const Eigen::VectorXd qp = initial.qp.array() - shift;
+    model.forceJacobians(q, qp, 0.1, K, C);
+    CHECK((K - K.transpose()).lpNorm<Eigen::Infinity>() <= 1e-12 * (1.0 + K.lpNorm<Eigen::Infinity>()));
+    CHECK((C - C.transpose()).lpNorm<Eigen::Infinity>() <= 1e-12 * (1.0 + C.lpNorm<Eigen::Infinity>()));
+  }
+}
+
 // The two paths agree to the iteration tolerances (10⁻¹⁰ on Δq and on the projected constraint
 // residuals): within 1e-10 over a short horizon; over a long one within 1e-9, or, where the
 // motion amplifies round-off (the linkages crossing their branch switches), no further apart
@@ -54,6 +70,7 @@ void check(const mbobs::Model& model, double shortHorizon, double longHorizon) {
                     << " s; dense against dense with q0 perturbed by 1e-15: " << sensitivity);
   CHECK(early <= 1e-10);
   CHECK(late <= std::max(1e-9, 10.0 * sensitivity));
+  checkDeclaredSymmetry(model, initial);
 }
 
 }  // namespace

@@ -269,6 +269,28 @@ TEST_CASE("sensors: names, units, defaults and the SensorSet stacking") {
     CHECK(hqp.row(row) == j.hqp);
     CHECK(hqpp.row(row) == j.hqpp);
   }
+
+  // With a mask of available channels only the sensors with a reading are evaluated; the other
+  // rows are left as they were.
+  Eigen::Array<bool, Eigen::Dynamic, 1> available = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(5, false);
+  available[1] = available[3] = true;
+  Eigen::VectorXd masked = Eigen::VectorXd::Constant(5, 7.0);
+  Eigen::MatrixXd mq = Eigen::MatrixXd::Constant(5, 5, 7.0), mqp = mq, mqpp = mq;
+  set.measure(st.q, st.qp, st.qpp, masked, available);
+  set.jacobians(st.q, st.qp, st.qpp, mq, mqp, mqpp, available);
+  for (Eigen::Index row = 0; row < 5; ++row) {
+    if (available[row]) {
+      CHECK(masked[row] == y[row]);
+      CHECK(mq.row(row) == hq.row(row));
+      CHECK(mqp.row(row) == hqp.row(row));
+      CHECK(mqpp.row(row) == hqpp.row(row));
+    } else {
+      CHECK(masked[row] == 7.0);
+      CHECK((mq.row(row).array() == 7.0).all());
+      CHECK((mqp.row(row).array() == 7.0).all());
+      CHECK((mqpp.row(row).array() == 7.0).all());
+    }
+  }
 }
 
 TEST_CASE("sensors: coincident points are a NumericalError naming the sensor") {

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <utility>
 #include <filesystem>
 
 #include "mbobs/dynamics.hpp"
@@ -25,10 +26,12 @@ mbobs::State initial(const mbobs::Model& model) {
 }
 
 std::unique_ptr<mbobs::TimeStepper> ali3p(const mbobs::Model& model, mbobs::LinearSolverChoice solver,
-                                          bool startFromGivenAcceleration = false) {
+                                          bool startFromGivenAcceleration = false,
+                                          mbobs::Ali3pOptions::SparseTangent tangent = mbobs::Ali3pOptions::SparseTangent::automatic) {
   mbobs::Ali3pOptions options;
   options.linearSolver = solver;
   options.startFromGivenAcceleration = startFromGivenAcceleration;
+  options.sparseTangent = tangent;
   return mbobs::makeAli3p(model, options);
 }
 
@@ -318,45 +321,63 @@ TEST_CASE("vehicle: a steady turn has the yaw rate v·δ/(L + K v²)", "[vehicle
 }
 
 TEST_CASE("vehicle: the sparse path gives the dense trajectory", "[vehicle][dynamics][sparse]") {
+  // The sparse path factorizes the vehicle's full (unsymmetric) tangent by LU, as the dense path
+  // does; forced to Cholesky it takes the symmetric parts of K and C, as the dense path does on
+  // SymmetrizedVehicle. Each pair solves the same equations with the same projections.
+  using Tangent = mbobs::Ali3pOptions::SparseTangent;
   const VehicleModel model = vt::makeModel({{"maneuver", vt::testManeuver()}, {"initial_speed_m_s", 6.0}});
   CHECK(mbobs::makeFormulation(model, "ali3p")->name() == "ali3p-sparse");
+  CHECK_FALSE(model.hasSymmetricForceJacobians());
   const mbobs::State s0 = initial(model);
   const SymmetrizedVehicle symmetrized(model);
-  auto sparse = ali3p(model, mbobs::LinearSolverChoice::sparse);
-  auto denseSymmetric = ali3p(symmetrized, mbobs::LinearSolverChoice::dense);
+  auto sparseLu = ali3p(model, mbobs::LinearSolverChoice::sparse);
+  auto sparseCholesky = ali3p(model, mbobs::LinearSolverChoice::sparse, false, Tangent::cholesky);
   auto denseExact = ali3p(model, mbobs::LinearSolverChoice::dense);
-  const Run a = run(model, *sparse, s0, 2.0);
-  const Run b = run(symmetrized, *denseSymmetric, s0, 2.0);
+  auto denseSymmetric = ali3p(symmetrized, mbobs::LinearSolverChoice::dense);
+  const Run a = run(model, *sparseLu, s0, 2.0);
+  const Run b = run(model, *sparseCholesky, s0, 2.0);
   const Run c = run(model, *denseExact, s0, 2.0);
-  CHECK(a.nonConverged == 0);
-  CHECK(b.nonConverged == 0);
-  CHECK(c.nonConverged == 0);
-  double sameTangent = 0.0, exactTangent = 0.0;
+  const Run d = run(symmetrized, *denseSymmetric, s0, 2.0);
+  for (const Run* r : {&a, &b, &c, &d}) CHECK(r->nonConverged == 0);
+  double exactTangent = 0.0, symmetricTangent = 0.0, betweenTangents = 0.0;
   for (std::size_t i = 0; i < a.states.size(); ++i) {
-    sameTangent = std::max(sameTangent, (a.states[i].q - b.states[i].q).cwiseAbs().maxCoeff());
     exactTangent = std::max(exactTangent, (a.states[i].q - c.states[i].q).cwiseAbs().maxCoeff());
+    symmetricTangent = std::max(symmetricTangent, (b.states[i].q - d.states[i].q).cwiseAbs().maxCoeff());
+    betweenTangents = std::max(betweenTangents, (a.states[i].q - b.states[i].q).cwiseAbs().maxCoeff());
   }
-  WARN("sparse vs dense over 2 s: " << sameTangent << " with the same (symmetrized) K, C; " << exactTangent
-                                    << " against the exact dense tangent");
+  WARN("sparse vs dense over 2 s: " << exactTangent << " with the exact tangent (LU), " << symmetricTangent
+                                    << " with the symmetrized one (Cholesky); LU vs Cholesky " << betweenTangents
+                                    << "; Newton iterations a step " << a.meanIterations << " (LU), " << b.meanIterations
+                                    << " (Cholesky)");
   // Same equations, same projections: the iteration tolerances.
-  CHECK(sameTangent < 1e-9);
+  CHECK(exactTangent < 1e-9);
+  CHECK(symmetricTangent < 1e-9);
   // The projections' metric W differs by Δt/2·(C − Cᵀ)/2 + ...: a small, bounded difference.
-  CHECK(exactTangent < 1e-4);
+  CHECK(betweenTangents < 1e-4);
 }
 
 TEST_CASE("vehicle: the Newton iteration converges in a few iterations on both paths", "[vehicle][dynamics]") {
+  using Tangent = mbobs::Ali3pOptions::SparseTangent;
   const VehicleModel model = vt::makeModel({{"maneuver", maneuverFile("slalom.csv")}, {"initial_speed_m_s", 6.0}});
   const mbobs::State s0 = initial(model);
-  for (auto solver : {mbobs::LinearSolverChoice::dense, mbobs::LinearSolverChoice::sparse}) {
-    auto stepper = ali3p(model, solver);
+  double sparseLu = 0.0, sparseCholesky = 0.0;
+  for (auto [solver, tangent] : {std::pair{mbobs::LinearSolverChoice::dense, Tangent::automatic},
+                                 std::pair{mbobs::LinearSolverChoice::sparse, Tangent::automatic},
+                                 std::pair{mbobs::LinearSolverChoice::sparse, Tangent::cholesky}}) {
+    auto stepper = ali3p(model, solver, false, tangent);
     // t = 0 … 8 s: straight, then the slalom.
     const Run r = run(model, *stepper, s0, 8.0);
-    WARN((solver == mbobs::LinearSolverChoice::dense ? "dense (exact tangent)" : "sparse (symmetrized tangent)")
+    const bool dense = solver == mbobs::LinearSolverChoice::dense;
+    WARN((dense ? "dense" : tangent == Tangent::cholesky ? "sparse (Cholesky, symmetrized tangent)" : "sparse (LU)")
          << ": " << r.meanIterations << " Newton iterations per step on average, at most " << r.maxIterations);
     CHECK(r.nonConverged == 0);
     CHECK(r.meanIterations < 6.0);
     CHECK(r.maxIterations <= 12);
+    if (!dense) (tangent == Tangent::cholesky ? sparseCholesky : sparseLu) = r.meanIterations;
   }
+  // The exact tangent converges quadratically, the symmetrized one only linearly: more
+  // iterations (measured here 4.04 against 4.11; on the car-park drive 3.03 against 3.39).
+  CHECK(sparseLu < sparseCholesky);
 }
 
 TEST_CASE("vehicle: the car-park loop stays inside the car park", "[vehicle][dynamics]") {

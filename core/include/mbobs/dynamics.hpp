@@ -95,6 +95,12 @@ struct Ali3pOptions {
   /// kSparseCoordinateThreshold coordinates, so dense on the linkages). JSON "linear_solver":
   /// "dense" | "sparse" | "auto".
   LinearSolverChoice linearSolver = LinearSolverChoice::automatic;
+  /// The sparse path's factorization of the tangent matrix: automatic = Cholesky (CHOLMOD) for a
+  /// model that declares symmetric K and C (Model::hasSymmetricForceJacobians), else LU (KLU)
+  /// of the full tangent. `cholesky` on a model with unsymmetric K, C factorizes the tangent of
+  /// their symmetric parts: the same solution, reached by a slower (linear) Newton iteration.
+  enum class SparseTangent { automatic, cholesky, lu };
+  SparseTangent sparseTangent = SparseTangent::automatic;
 };
 /// Index-3 augmented Lagrangian with the trapezoidal rule, Newton–Raphson and mass-orthogonal
 /// projections of velocities and accelerations (ALI3-P, spec §3.5). Ignores the q̈ passed to

@@ -135,6 +135,11 @@ public:
   /// K = −∂Q/∂q and C = −∂Q/∂q̇ (n×n each).
   virtual void forceJacobians(ConstVectorRef q, ConstVectorRef qp, double t, MatrixRef K,
                               MatrixRef C) const = 0;
+  /// Whether K and C are symmetric at every state (gravity, springs and dampers between
+  /// coordinates, no velocity-dependent or follower forces such as tyres). The sparse ALI3-P
+  /// then factorizes its tangent matrix by Cholesky instead of LU. Default false: LU is right
+  /// for any model; a wrong true costs Newton iterations, not accuracy.
+  virtual bool hasSymmetricForceJacobians() const { return false; }
   /// Potential energy V(q) (J) of the conservative forces in Q.
   virtual double potentialEnergy(ConstVectorRef q) const = 0;
   /// Kinetic energy ½ q̇ᵀ M q̇ (J). Allocates: not for hot paths.

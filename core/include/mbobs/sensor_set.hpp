@@ -49,10 +49,22 @@ public:
   void jacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, MatrixRef hq,
                  MatrixRef hqp, MatrixRef hqpp) const;
 
+  /// The same for the sensors with a reading only: those with at least one channel available
+  /// (`available`: one flag per channel, Measurement::available). The rows of the others are
+  /// left as they were, so an estimator must read only the rows of available channels; at the
+  /// steps without a GPS fix, say, its model is not evaluated.
+  void measure(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, VectorRef y,
+               const Eigen::Array<bool, Eigen::Dynamic, 1>& available) const;
+  void jacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, MatrixRef hq,
+                 MatrixRef hqp, MatrixRef hqpp, const Eigen::Array<bool, Eigen::Dynamic, 1>& available) const;
+
   /// Stacked innovation ν = measured − predicted, each sensor's own (angle channels wrapped).
   void innovation(ConstVectorRef measured, ConstVectorRef predicted, VectorRef nu) const;
 
 private:
+  bool hasReading(std::size_t i, const Eigen::Array<bool, Eigen::Dynamic, 1>& available) const {
+    return available.segment(offsets_[i], sensors_[i]->dimension()).any();
+  }
   std::vector<std::unique_ptr<Sensor>> sensors_;
   std::vector<int> offsets_;
   int dimension_ = 0;
