@@ -54,16 +54,17 @@ public:
     else
       buildCholeskyTangent(n);
 
-    // Cholesky: one numeric factorization and one solve now (with the identity on T's pattern),
-    // so that CHOLMOD allocates the factor's values and its solve workspaces here, not in the
-    // first step. Not for LU: KLU would keep the identity's pivot sequence and judge every later
-    // refactorization against the identity's pivot ratio; its first factorization, with
-    // pivoting, is the first Newton iteration's.
-    if (!lu_) {
+    // One numeric factorization and one solve now, so that the solver allocates the factor's
+    // values and its solve workspaces here, not in the first step: CHOLMOD with the identity on
+    // T's pattern; KLU with the identity's (diagonal) pivot sequence, which it then keeps for T
+    // if T's pivot growth on it is acceptable, and otherwise replaces in the first step.
+    Eigen::VectorXd warm = Eigen::VectorXd::Zero(n);
+    if (lu_) {
+      luSolver_->prepareDiagonalPivots();
+    } else {
       std::fill_n(tangentValues(), tangentEntries(), 0.0);
       for (int i = 0; i < n; ++i) tangentValues()[diagonalSlot_[static_cast<std::size_t>(i)]] = 1.0;
       factorizeTangent();
-      Eigen::VectorXd warm = Eigen::VectorXd::Zero(n);
       solveTangent(warm, warm);
     }
 

@@ -23,6 +23,7 @@ struct SparseLu::Klu {
     klu_numeric* numeric = nullptr;
     double rcondAtFactor = 0.0, rgrowthAtFactor = 0.0;
     long lastUse = -1;
+    bool provisional = false;  ///< the diagonal sequence of prepareDiagonalPivots(), not yet judged
   };
   klu_common common{};
   klu_symbolic* symbolic = nullptr;
@@ -90,6 +91,17 @@ double SparseLu::factorize() {
                                  cached.numeric, &k.common) != 0 &&
                     k.common.status == KLU_OK && klu_rcond(k.symbolic, cached.numeric, &k.common) != 0;
     if (!ok || !(k.common.rcond > 1e-14)) return false;
+    if (cached.provisional) {
+      // The first matrix on the diagonal sequence: kept if its growth is acceptable, and then
+      // the reference of the later refactorizations, as a full factorization's would be.
+      if (klu_rgrowth(columnStart_.data(), rowIndex_.data(), values_.data(), k.symbolic, cached.numeric,
+                      &k.common) == 0 ||
+          !(k.common.rgrowth >= kMinimumGrowth))
+        return false;
+      cached.provisional = false;
+      cached.rcondAtFactor = k.common.rcond;
+      cached.rgrowthAtFactor = k.common.rgrowth;
+    }
     // The pivot ratio is O(n) to get, the pivot growth O(nnz): while the first has not fallen far
     // below its value at this sequence's full factorization the pivots are still those of a
     // pivoted factorization, and the second is only computed otherwise.
@@ -130,6 +142,27 @@ double SparseLu::factorize() {
   cached.lastUse = k.clock;
   k.current = target;
   return k.common.rcond;
+}
+
+void SparseLu::prepareDiagonalPivots() {
+  auto& k = *klu_;
+  for (auto& cached : k.cache)
+    if (cached.numeric != nullptr) klu_free_numeric(&cached.numeric, &k.common);
+  std::fill(values_.begin(), values_.end(), 0.0);
+  for (int c = 0; c < n_; ++c) {
+    const int at = slot(c, c);
+    if (at < 0) throw InputError("sparse LU: prepareDiagonalPivots needs the diagonal in the pattern");
+    values_[static_cast<std::size_t>(at)] = 1.0;
+  }
+  auto& cached = k.cache[0];
+  cached.numeric = klu_factor(columnStart_.data(), rowIndex_.data(), values_.data(), k.symbolic, &k.common);
+  if (cached.numeric == nullptr || k.common.status != KLU_OK)
+    throw NumericalError("sparse LU (KLU): factorization of the identity failed, status " +
+                         std::to_string(k.common.status));
+  cached.provisional = true;
+  cached.lastUse = ++k.clock;
+  k.current = -1;  // no matrix of the caller's factorized yet
+  std::fill(values_.begin(), values_.end(), 0.0);
 }
 
 void SparseLu::solve(double* b) const {

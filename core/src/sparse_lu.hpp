@@ -37,6 +37,13 @@ public:
   /// Numeric factorization of the current values. Returns min |u_ii| / max |u_ii| of the
   /// (row-scaled) factor; throws NumericalError if the matrix is singular.
   double factorize();
+  /// Allocates one numeric factorization now, by factorizing the identity (the pattern must hold
+  /// the diagonal; values() are zeroed), and keeps its pivot sequence, the diagonal, for the
+  /// next factorize(): if that matrix's pivot growth is acceptable on it, the sequence is kept
+  /// and judged from then on against that matrix, as after a full factorization, with no
+  /// allocation. For matrices whose diagonal pivots are stable (a tangent matrix dominated by its
+  /// symmetric positive definite part), so that the first step of a run allocates nothing.
+  void prepareDiagonalPivots();
   /// b ← A⁻¹ b and b ← A⁻ᵀ b, in place (n entries).
   void solve(double* b) const;
   void solveTransposed(double* b) const;

@@ -204,9 +204,11 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   F_ = Eigen::MatrixXd::Identity(2 * e, 2 * e);
   F_.topRightCorner(e, e).diagonal().setConstant(dt_);
   quasiStatic_.resize(0, 0);
+  haveQuasiStatic_ = false;
   if (quasiStatic) {
     const auto x = static_cast<Eigen::Index>(excludedDofs_.size());
     const auto c = static_cast<Eigen::Index>(quasiStaticColumns_.size());
+    quasiStatic_ = Eigen::MatrixXd::Zero(x, c);  // sized here: the first evaluation allocates nothing
     excludedStiffness_.resize(x, x);
     drivingStiffness_.resize(x, c);
     excludedStiffnessLu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(x);
@@ -277,11 +279,11 @@ void ErrorEkf::buildQuasiStaticResponse() {
           -stiffness(row, estimated_[static_cast<std::size_t>(quasiStaticColumns_[static_cast<std::size_t>(c)])]);
   }
   excludedStiffnessLu_.compute(excludedStiffness_);
-  quasiStatic_.resize(x, drivingStiffness_.cols());  // no-op after the first evaluation
   quasiStatic_.noalias() = excludedStiffnessLu_.solve(drivingStiffness_);
   if (!quasiStatic_.allFinite())
     throw NumericalError("errorEKF quasi_static_dofs: the excluded DOFs' reduced stiffness K̄_EE is singular at t = " +
                          std::to_string(state_.t) + " s (do they all have a stiffness, e.g. springs or tyres?)");
+  haveQuasiStatic_ = true;
 }
 
 NoiseParameters::DofState ErrorEkf::estimatedNoise(const NoiseParameters::DofState& all) const {
@@ -373,7 +375,7 @@ void ErrorEkf::step(const Measurement& measurement) {
     const bool linearised = dynamicTransition_ || !quasiStaticColumns_.empty();
     const bool refresh =
         linearised && (dynamicAcceleration_ || ++readingStepsSinceSensitivity_ >= sensitivityRefresh_ ||
-                       (!quasiStaticColumns_.empty() && quasiStatic_.size() == 0));
+                       (!quasiStaticColumns_.empty() && !haveQuasiStatic_));
     // R and ∂q̇/∂z (and ∂q̈/∂z) are needed by readings that see a dependent coordinate, by the
     // sensitivity, and by the corrections through R. Readings of independent coordinates alone
     // (a vehicle's wheel Hall sensors) need none of them: R's independent rows are the identity

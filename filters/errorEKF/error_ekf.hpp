@@ -89,7 +89,8 @@ public:
   /// until a "dynamic" transition has been evaluated.
   const Eigen::MatrixXd& transition() const { return F_; }
   /// "quasi_static_dofs": rows = excluded DOFs (in independentIndices() order), columns = the
-  /// quasi-static DOFs (in the order given): ∂z_E/∂z_j; empty until first evaluated.
+  /// quasi-static DOFs (in the order given): ∂z_E/∂z_j; zero until first evaluated (at the first
+  /// step with readings), empty without quasi_static_dofs.
   const Eigen::MatrixXd& quasiStaticResponse() const { return quasiStatic_; }
 
 private:
@@ -119,6 +120,7 @@ private:
   // excluded DOFs (positions in independentIndices()), and −K̄_EE⁻¹K̄_Ej.
   std::vector<int> quasiStaticColumns_, excludedDofs_;
   Eigen::MatrixXd quasiStatic_, excludedStiffness_, drivingStiffness_;
+  bool haveQuasiStatic_ = false;  // quasiStatic_ evaluated at least once
   Eigen::PartialPivLU<Eigen::MatrixXd> excludedStiffnessLu_;
   void buildQuasiStaticResponse();
   bool phaseTiming_ = false;

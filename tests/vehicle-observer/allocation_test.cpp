@@ -1,5 +1,6 @@
 // errorEKF's steps on the vehicle with the shipped options (heading_velocity, the dynamic
-// acceleration Jacobian, excluded DOFs, sequential updates, the position problem) allocate nothing.
+// acceleration Jacobian, excluded DOFs and their quasi-static response, sequential updates, the
+// position problem) allocate nothing, the first step included.
 #include <catch2/catch.hpp>
 
 #include "mbobs/estimation.hpp"
@@ -26,10 +27,10 @@ TEST_CASE("vehicle observer: errorEKF's steps allocate nothing on either sensor 
     const auto sensors = factory.sensors(*bad, set, mbobs::runner::StudyFactory::Side::filter);
     auto filter = factory.filter(0);
     filter->initialize(factory.filterSetup(*bad, sensors, 0, set));
-    for (std::size_t i = 0; i < 20; ++i) filter->step(readings[i]);  // warm-up
+    // From the first step on: the workspaces, factorizations included, are sized by initialize().
     mbobs_test::allocations = 0;
     mbobs_test::counting = true;
-    for (std::size_t i = 20; i < readings.size(); ++i) filter->step(readings[i]);  // GPS at every 5th step
+    for (std::size_t i = 0; i < readings.size(); ++i) filter->step(readings[i]);  // GPS at every 5th step
     mbobs_test::counting = false;
     CHECK(mbobs_test::allocations.load() == 0);
   }
