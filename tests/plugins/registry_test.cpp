@@ -255,6 +255,10 @@ TEST_CASE("a model plugin whose methods throw is reported with its name", "[plug
   CHECK(messageOf<PluginError>([&] { model->inputs(0.5, u); }) ==
         "plugin 'throwing-methods-model': in Model::inputs: no input at t = 0.5");
 
+  // The force-symmetry declaration (ABI 4) too.
+  CHECK(messageOf<PluginError>([&] { (void)model->hasSymmetricForceJacobians(); }) ==
+        "plugin 'throwing-methods-model': in Model::hasSymmetricForceJacobians: symmetry unknown");
+
   // Non-virtual helpers go through the guarded methods.
   CHECK_THROWS_AS(model->kineticEnergy(q, Eigen::VectorXd::Zero(3)), PluginError);
 
