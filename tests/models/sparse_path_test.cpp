@@ -11,6 +11,7 @@
 #include "mbobs/dynamics.hpp"
 #include "mbobs/kinematics.hpp"
 #include "mbobs/simulation.hpp"
+#include "support/forwarding_model.hpp"
 #ifdef MBOBS_HAVE_FIVEBAR
 #include "fivebar.hpp"
 #endif
@@ -82,6 +83,51 @@ TEST_CASE("sparse path: ALI3-P gives the dense trajectory on the four-bar", "[fo
   // "ali3p" chooses the dense path on a linkage.
   const mbobs::models::FourBar model;
   CHECK(mbobs::makeFormulation(model, "ali3p")->name() == "ali3p");
+}
+
+// A model's force pattern must list both triangles (the Cholesky tangent sums each pair once,
+// the LU one stores both): a plugin's pattern with an entry but not its transpose is refused
+// when the sparse path is built, naming the entry.
+TEST_CASE("sparse path: a force pattern without its transpose or with an entry outside the matrix is refused", "[formulations][sparse]") {
+  class OneTriangle final : public mbobs_test::ForwardingModel {
+  public:
+    using ForwardingModel::ForwardingModel;
+    std::string name() const override { return "one-triangle"; }
+    mbobs::SparsityPattern forceJacobianPattern() const override {
+      mbobs::SparsityPattern p;
+      p.rows = p.cols = coordinateCount();
+      p.add(4, 4);
+      p.add(1, 3);  // (3, 1) left out
+      return p;
+    }
+  };
+  const mbobs::models::FourBar fourbar;
+  const OneTriangle model(fourbar);
+  mbobs::Ali3pOptions options;
+  options.linearSolver = mbobs::LinearSolverChoice::sparse;
+  CHECK_THROWS_WITH(mbobs::makeAli3p(model, options),
+                    "model 'one-triangle': the sparsity pattern of the force Jacobians has entry (1, 3) but not its "
+                    "transpose: expected both triangles");
+  // The dense path does not read the patterns.
+  options.linearSolver = mbobs::LinearSolverChoice::dense;
+  CHECK_NOTHROW(mbobs::makeAli3p(model, options));
+
+  class OutsideEntry final : public mbobs_test::ForwardingModel {
+  public:
+    using ForwardingModel::ForwardingModel;
+    std::string name() const override { return "outside-entry"; }
+    mbobs::SparsityPattern forceJacobianPattern() const override {
+      mbobs::SparsityPattern p;
+      p.rows = p.cols = coordinateCount();
+      p.add(4, 4);
+      p.add(5, 0);  // row 5 of a 5×5 matrix
+      return p;
+    }
+  };
+  const OutsideEntry outside(fourbar);
+  options.linearSolver = mbobs::LinearSolverChoice::sparse;
+  CHECK_THROWS_WITH(mbobs::makeAli3p(outside, options),
+                    "model 'outside-entry': the sparsity pattern of the force Jacobians has an entry outside the matrix");
 }
 
 #ifdef MBOBS_HAVE_FIVEBAR

@@ -8,6 +8,7 @@
 #include <utility>
 #include <filesystem>
 
+#include "support/forwarding_model.hpp"
 #include "mbobs/dynamics.hpp"
 #include "mbobs/kinematics.hpp"
 #include "mbobs/simulation.hpp"
@@ -42,51 +43,20 @@ std::string maneuverFile(const std::string& name) {
 double speedOf(const Eigen::VectorXd& qp) { return std::hypot(qp[L::r0], qp[L::r0 + 1]); }
 
 // The vehicle with K and C replaced by their symmetric parts and no sparse structure: what the
-// sparse path solves, on the dense path.
-class SymmetrizedVehicle final : public mbobs::Model {
+// sparse path's Cholesky tangent solves, on the dense path.
+class SymmetrizedVehicle final : public mbobs_test::ForwardingModel {
 public:
-  explicit SymmetrizedVehicle(const VehicleModel& m) : m_(m) { setDependentIndices(); }
+  explicit SymmetrizedVehicle(const VehicleModel& m) : ForwardingModel(m) {}
   std::string name() const override { return "vehicle-symmetrized"; }
-  int coordinateCount() const override { return m_.coordinateCount(); }
-  int constraintCount() const override { return m_.constraintCount(); }
-  const std::vector<int>& independentIndices() const override { return m_.independentIndices(); }
-  std::vector<std::string> coordinateNames() const override { return m_.coordinateNames(); }
-  Eigen::VectorXd initialPositionGuess() const override { return m_.initialPositionGuess(); }
-  Eigen::VectorXd initialIndependentVelocity() const override { return m_.initialIndependentVelocity(); }
-  bool hasConstantMassMatrix() const override { return false; }
-  void massMatrix(mbobs::ConstVectorRef q, mbobs::MatrixRef M) const override { m_.massMatrix(q, M); }
-  void constraints(mbobs::ConstVectorRef q, mbobs::VectorRef phi) const override { m_.constraints(q, phi); }
-  void constraintJacobian(mbobs::ConstVectorRef q, mbobs::MatrixRef J) const override { m_.constraintJacobian(q, J); }
-  void constraintJacobianDot(mbobs::ConstVectorRef q, mbobs::ConstVectorRef v, mbobs::MatrixRef o) const override {
-    m_.constraintJacobianDot(q, v, o);
-  }
-  void constraintJacobianDotTimesVelocity(mbobs::ConstVectorRef q, mbobs::ConstVectorRef v,
-                                          mbobs::VectorRef o) const override {
-    m_.constraintJacobianDotTimesVelocity(q, v, o);
-  }
-  void velocityTermJacobian(mbobs::ConstVectorRef q, mbobs::ConstVectorRef v, mbobs::MatrixRef o) const override {
-    m_.velocityTermJacobian(q, v, o);
-  }
-  bool hasDrivingConstraints() const override { return true; }
-  void drivingTerms(double t, mbobs::VectorRef b, mbobs::VectorRef bd, mbobs::VectorRef bdd) const override {
-    m_.drivingTerms(t, b, bd, bdd);
-  }
-  void forces(mbobs::ConstVectorRef q, mbobs::ConstVectorRef qp, double t, mbobs::VectorRef Q) const override {
-    m_.forces(q, qp, t, Q);
-  }
+  bool hasSparseStructure() const override { return false; }
+  bool hasSymmetricForceJacobians() const override { return true; }
   void forceJacobians(mbobs::ConstVectorRef q, mbobs::ConstVectorRef qp, double t, mbobs::MatrixRef K,
                       mbobs::MatrixRef C) const override {
-    m_.forceJacobians(q, qp, t, K, C);
+    inner().forceJacobians(q, qp, t, K, C);
     const Eigen::MatrixXd Ks = 0.5 * (K + K.transpose()), Cs = 0.5 * (C + C.transpose());
     K = Ks;
     C = Cs;
   }
-  double potentialEnergy(mbobs::ConstVectorRef q) const override { return m_.potentialEnergy(q); }
-  nlohmann::json parameters() const override { return m_.parameters(); }
-  std::unique_ptr<mbobs::Model> withErrors(const mbobs::ModelErrors& e) const override { return m_.withErrors(e); }
-
-private:
-  const VehicleModel& m_;
 };
 
 struct Run {
