@@ -58,13 +58,13 @@ public:
     // values and its solve workspaces here, not in the first step: CHOLMOD with the identity on
     // T's pattern; KLU with the identity's (diagonal) pivot sequence, which it then keeps for T
     // if T's pivot growth on it is acceptable, and otherwise replaces in the first step.
-    Eigen::VectorXd warm = Eigen::VectorXd::Zero(n);
     if (lu_) {
       luSolver_->prepareDiagonalPivots();
     } else {
       std::fill_n(tangentValues(), tangentEntries(), 0.0);
       for (int i = 0; i < n; ++i) tangentValues()[diagonalSlot_[static_cast<std::size_t>(i)]] = 1.0;
       factorizeTangent();
+      Eigen::VectorXd warm = Eigen::VectorXd::Zero(n);
       solveTangent(warm, warm);
     }
 

@@ -43,7 +43,10 @@
 ///
 /// Cost: without acceleration sensors the sensor Jacobians need only R and ∂q̇/∂z
 /// (KinematicDerivatives::computeVelocityLevel), so a step is one ALI3-P step plus O(n) work
-/// for a fixed number of DOFs and channels on the sparse path. "acceleration_jacobian": "dynamic"
+/// for a fixed number of DOFs and channels on the sparse path. Only the sensors with a reading
+/// are evaluated, and at a step whose readings see only independent coordinates (a vehicle's
+/// wheel angles between GPS fixes) R and ∂q̇/∂z are skipped as well, unless the correction
+/// ("first_order", "projected") or a refresh of the sensitivity needs them. "acceleration_jacobian": "dynamic"
 /// adds M, K and C and their products with R at every step with acceleration readings: on their
 /// sparse patterns, O(nnz·f + n·f²), for a model with a sparse structure; dense (O(n²f)) otherwise.
 #include <memory>
