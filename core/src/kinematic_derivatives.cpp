@@ -13,7 +13,6 @@ KinematicDerivatives::KinematicDerivatives(const Model& model, PositionSolverOpt
   work_mn_.resize(m, n);
   work_mf_.resize(m, f);
   work_nf_.resize(n, f);
-  dScDq_.resize(n, n);
   cq_.resize(m, n);
   dqpDz_.resize(n, f);
   dqppDz_.resize(n, f);
@@ -22,7 +21,6 @@ KinematicDerivatives::KinematicDerivatives(const Model& model, PositionSolverOpt
   Sc_.resize(n);
   zpp_.resize(f);
   work_n_.resize(n);
-  work_m_.resize(m);
   if (kinematics_.usesSparsePath()) {
     sparse_ = std::make_unique<detail::SparseEvaluation>(model);
     dotValues_.resize(static_cast<Eigen::Index>(sparse_->jacobianPattern().size()));
@@ -44,29 +42,24 @@ void KinematicDerivatives::compute(ConstVectorRef q, ConstVectorRef qp, ConstVec
   dqpDz_ = -dqpDz_;
   // ∂q̈/∂ż = S c_q̇ R with c_q̇ = −2 Φ̇q
   dqppDzp_ = 2.0 * dqpDz_;
-  // c = −Φ̇q q̇, c_q = −∂(Φ̇q q̇)/∂q, ∂(Sc)/∂q = S (c_q − Φ̇q(q, Sc))
+  // c = −Φ̇q q̇ + b̈ and c_q = −∂(Φ̇q q̇)/∂q. Column i of ∂q̈/∂z is
+  //   −S Φ̇q(q, R_i) R z̈ + ∂(Sc)/∂q R_i − 2 S Φ̇q ∂q̇/∂z_i,  ∂(Sc)/∂q = S (c_q − Φ̇q(q, Sc)).
+  // Φ̇q(q, a) b = Σ_jk ∂²Φ/∂q_j∂q_k a_k b_j is symmetric in a and b (a Hessian), so
+  // Φ̇q(q, R_i) R z̈ = Φ̇q(q, R z̈) R_i, and all f columns are one product:
+  //   ∂q̈/∂z = S [(c_q − Φ̇q(q, q̈)) R − 2 Φ̇q ∂q̇/∂z],  q̈ = R z̈ + S c,
+  // f solves with Φd and two m×n evaluations, instead of n + 2f solves and f + 2 evaluations.
   model_.constraintJacobianDotTimesVelocity(q, qp, c_);
   c_ = kinematics_.drivingAcceleration() - c_;  // c = −Φ̇q q̇ + b̈
   kinematics_.applyS(c_, Sc_);
-  model_.velocityTermJacobian(q, qp, cq_);
-  cq_ = -cq_;
-  model_.constraintJacobianDot(q, Sc_, work_mn_);
-  work_mn_ = cq_ - work_mn_;
-  kinematics_.applySToColumns(work_mn_, dScDq_);
   gather(qpp, model_.independentIndices(), zpp_);
-  for (int i = 0; i < model_.dofCount(); ++i) {
-    // R_{z,i} z̈ = −S Φ̇q(q, R_i) R z̈
-    model_.constraintJacobianDot(q, R.col(i), work_mn_);
-    work_n_.noalias() = R * zpp_;
-    work_m_.noalias() = work_mn_ * work_n_;
-    kinematics_.applyS(work_m_, work_n_);
-    dqppDz_.col(i) = -work_n_;
-    dqppDz_.col(i).noalias() += dScDq_ * R.col(i);
-    // S c_q̇ ∂q̇/∂z_i = −2 S Φ̇q ∂q̇/∂z_i
-    work_m_.noalias() = phiqDot_ * dqpDz_.col(i);
-    kinematics_.applyS(work_m_, work_n_);
-    dqppDz_.col(i) -= 2.0 * work_n_;
-  }
+  work_n_.noalias() = R * zpp_;
+  work_n_ += Sc_;  // q̈ with the given z̈
+  model_.velocityTermJacobian(q, qp, cq_);
+  model_.constraintJacobianDot(q, work_n_, work_mn_);
+  work_mn_ = -cq_ - work_mn_;  // c_q − Φ̇q(q, q̈)
+  work_mf_.noalias() = work_mn_ * R;
+  work_mf_.noalias() -= 2.0 * phiqDot_ * dqpDz_;
+  kinematics_.applySToColumns(work_mf_, dqppDz_);
 }
 
 void KinematicDerivatives::computeVelocityLevel(ConstVectorRef q, ConstVectorRef qp, double t) {

@@ -3,10 +3,13 @@
 // the position problem, and the knuckle's spin identity ω·a = ẇ·(a × w).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include <Eigen/Geometry>
 
+#include "mbobs/kinematic_derivatives.hpp"
 #include "mbobs/kinematics.hpp"
 #include "support.hpp"
 
@@ -200,5 +203,67 @@ TEST_CASE("vehicle: the knuckle's spin about its axis is w'·(a × w)", "[vehicl
       // And ȧ = ω_knuckle × a on the manifold.
       CHECK((s.qp.segment<3>(L::axis(k)) - knuckle.cross(a)).norm() < 1e-9);
     }
+  }
+}
+
+// ∂q̇/∂z, ∂q̈/∂z, ∂q̈/∂ż along the manifold Φ(q) = b(t) (the steering constraint rheonomic)
+// against central differences of the position, velocity and acceleration problems: the
+// kinematic derivatives use Φ̇q(q, a) b = Φ̇q(q, b) a, which holds for any Φ (its Hessian is
+// symmetric), to form all f columns of ∂q̈/∂z in one product.
+TEST_CASE("vehicle: the kinematic derivatives match central differences on the steered manifold",
+          "[vehicle][derivatives]") {
+  const VehicleModel model = steeredModel(1.0);
+  const int n = model.coordinateCount(), f = model.dofCount();
+  const auto& ind = model.independentIndices();
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  mbobs::Kinematics kinematics(model);
+  for (int trial = 0; trial < 3; ++trial) {
+    const double t = 1.0 + trial;  // steering ramped in: b, ḃ, b̈ non-zero
+    kinematics.setTime(t);
+    Eigen::VectorXd q = vt::poseFromIndependent(model, vt::randomState(model, rng, 0.0).q(ind), 0.0);
+    REQUIRE(kinematics.solvePosition(q).converged);
+    Eigen::VectorXd z(f), zp(f), zpp(f);
+    for (int i = 0; i < f; ++i) {
+      z[i] = q[ind[static_cast<std::size_t>(i)]];
+      zp[i] = unit(rng);
+      zpp[i] = 3.0 * unit(rng);
+    }
+    // (q, q̇, q̈) at (z, ż, z̈), from the current q as the first guess.
+    auto point = [&](const Eigen::VectorXd& zz, const Eigen::VectorXd& zzp, Eigen::VectorXd& qq, Eigen::VectorXd& qqp,
+                     Eigen::VectorXd& qqpp) {
+      qq = q;
+      for (int i = 0; i < f; ++i) qq[ind[static_cast<std::size_t>(i)]] = zz[i];
+      REQUIRE(kinematics.solvePosition(qq).converged);
+      qqp.resize(n);
+      qqpp.resize(n);
+      kinematics.solveVelocity(zzp, qqp);
+      kinematics.solveAcceleration(qqp, zpp, qqpp);
+    };
+    Eigen::VectorXd q0, qp0, qpp0;
+    point(z, zp, q0, qp0, qpp0);
+    mbobs::KinematicDerivatives derivatives(model);
+    derivatives.compute(q0, qp0, qpp0, t);
+    const double h = 1e-6;
+    Eigen::MatrixXd dqpDz(n, f), dqppDz(n, f), dqppDzp(n, f);
+    Eigen::VectorXd qa, qpa, qppa, qb, qpb, qppb;
+    for (int i = 0; i < f; ++i) {
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(f);
+      e[i] = h;
+      point(z + e, zp, qa, qpa, qppa);
+      point(z - e, zp, qb, qpb, qppb);
+      dqpDz.col(i) = (qpa - qpb) / (2 * h);
+      dqppDz.col(i) = (qppa - qppb) / (2 * h);
+      point(z, zp + e, qa, qpa, qppa);
+      point(z, zp - e, qb, qpb, qppb);
+      dqppDzp.col(i) = (qppa - qppb) / (2 * h);
+    }
+    auto relative = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+      return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
+    };
+    INFO("trial " << trial << " at t = " << t);
+    CHECK(relative(derivatives.velocityByPosition(), dqpDz) < 1e-6);
+    CHECK(relative(derivatives.accelerationByPosition(), dqppDz) < 1e-6);
+    CHECK(relative(derivatives.accelerationByVelocity(), dqppDzp) < 1e-6);
   }
 }

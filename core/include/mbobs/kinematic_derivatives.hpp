@@ -30,7 +30,7 @@ public:
 
   /// Only R and ∂q̇/∂z at (q, q̇): what the sensor Jacobians need when no sensor depends on q̈
   /// (SensorSet::dependsOnAcceleration() false). Costs f + f solves with Φd and one Φ̇q·R
-  /// (sparse on the sparse path) instead of compute()'s n + 2f solves and n×n products. Until
+  /// (sparse on the sparse path) instead of compute()'s 2f + 1 solves and m×n products. Until
   /// the next compute(), independentJacobians() leaves out the ∂q̈ terms (they are multiplied
   /// by hq̈ = 0) and the acceleration accessors are not valid.
   void computeVelocityLevel(ConstVectorRef q, ConstVectorRef qp, double t = 0.0);
@@ -60,10 +60,9 @@ private:
   Eigen::MatrixXd work_mn_;      // m×n scratch
   Eigen::MatrixXd work_mf_;      // m×f scratch
   Eigen::MatrixXd work_nf_;      // n×f scratch
-  Eigen::MatrixXd dScDq_;        // ∂(Sc)/∂q, n×n
-  Eigen::MatrixXd cq_;           // ∂c/∂q, m×n
+  Eigen::MatrixXd cq_;           // ∂(Φ̇q q̇)/∂q = −∂c/∂q, m×n
   Eigen::MatrixXd dqpDz_, dqppDz_, dqppDzp_;
-  Eigen::VectorXd c_, Sc_, zpp_, work_n_, work_m_;
+  Eigen::VectorXd c_, Sc_, zpp_, work_n_;
 };
 
 }  // namespace mbobs
