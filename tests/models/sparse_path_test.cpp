@@ -6,6 +6,8 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <string>
+#include <utility>
 
 #include "fourbar.hpp"
 #include "mbobs/dynamics.hpp"
@@ -89,44 +91,36 @@ TEST_CASE("sparse path: ALI3-P gives the dense trajectory on the four-bar", "[fo
 // the LU one stores both): a plugin's pattern with an entry but not its transpose is refused
 // when the sparse path is built, naming the entry.
 TEST_CASE("sparse path: a force pattern without its transpose or with an entry outside the matrix is refused", "[formulations][sparse]") {
-  class OneTriangle final : public mbobs_test::ForwardingModel {
+  // The four-bar with a force pattern of (4, 4) and one more entry.
+  class ExtraForceEntry final : public mbobs_test::ForwardingModel {
   public:
-    using ForwardingModel::ForwardingModel;
-    std::string name() const override { return "one-triangle"; }
+    ExtraForceEntry(const mbobs::Model& inner, std::string name, int row, int col)
+        : ForwardingModel(inner), name_(std::move(name)), row_(row), col_(col) {}
+    std::string name() const override { return name_; }
     mbobs::SparsityPattern forceJacobianPattern() const override {
       mbobs::SparsityPattern p;
       p.rows = p.cols = coordinateCount();
       p.add(4, 4);
-      p.add(1, 3);  // (3, 1) left out
+      p.add(row_, col_);
       return p;
     }
+
+  private:
+    std::string name_;
+    int row_, col_;
   };
   const mbobs::models::FourBar fourbar;
-  const OneTriangle model(fourbar);
-  mbobs::Ali3pOptions options;
-  options.linearSolver = mbobs::LinearSolverChoice::sparse;
-  CHECK_THROWS_WITH(mbobs::makeAli3p(model, options),
+  mbobs::Ali3pOptions sparse, dense;
+  sparse.linearSolver = mbobs::LinearSolverChoice::sparse;
+  dense.linearSolver = mbobs::LinearSolverChoice::dense;
+  const ExtraForceEntry oneTriangle(fourbar, "one-triangle", 1, 3);  // (3, 1) left out
+  CHECK_THROWS_WITH(mbobs::makeAli3p(oneTriangle, sparse),
                     "model 'one-triangle': the sparsity pattern of the force Jacobians has entry (1, 3) but not its "
                     "transpose: expected both triangles");
   // The dense path does not read the patterns.
-  options.linearSolver = mbobs::LinearSolverChoice::dense;
-  CHECK_NOTHROW(mbobs::makeAli3p(model, options));
-
-  class OutsideEntry final : public mbobs_test::ForwardingModel {
-  public:
-    using ForwardingModel::ForwardingModel;
-    std::string name() const override { return "outside-entry"; }
-    mbobs::SparsityPattern forceJacobianPattern() const override {
-      mbobs::SparsityPattern p;
-      p.rows = p.cols = coordinateCount();
-      p.add(4, 4);
-      p.add(5, 0);  // row 5 of a 5×5 matrix
-      return p;
-    }
-  };
-  const OutsideEntry outside(fourbar);
-  options.linearSolver = mbobs::LinearSolverChoice::sparse;
-  CHECK_THROWS_WITH(mbobs::makeAli3p(outside, options),
+  CHECK_NOTHROW(mbobs::makeAli3p(oneTriangle, dense));
+  const ExtraForceEntry outside(fourbar, "outside-entry", 5, 0);  // row 5 of a 5×5 matrix
+  CHECK_THROWS_WITH(mbobs::makeAli3p(outside, sparse),
                     "model 'outside-entry': the sparsity pattern of the force Jacobians has an entry outside the matrix");
 }
 

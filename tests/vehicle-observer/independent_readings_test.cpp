@@ -7,13 +7,9 @@
 
 #include <catch2/catch.hpp>
 
-#include "mbobs/estimation.hpp"
-#include "mbobs/runner/experiment.hpp"
-#include "mbobs/runner/grid.hpp"
-#include "mbobs/runner/instantiate.hpp"
+#include "car_park_scenario.hpp"
 
 namespace {
-using mbobs::runner::StudyFactory;
 
 // `inner` with one Jacobian entry of a dependent coordinate set to 1e-300 on its first channel.
 class SeesDependentCoordinate final : public mbobs::Sensor {
@@ -51,13 +47,11 @@ TEST_CASE("vehicle observer: readings of independent coordinates alone give erro
   e.duration = 1.0;
   REQUIRE(e.filters[0].plugin == "errorEKF");
   const int set = 0;  // Hall + GPS
-  StudyFactory factory(e, false);
-  const auto truth = factory.truthModel();
-  const auto bad = factory.filterModel(0);
-  const auto g = mbobs::simulateGroundTruth(*truth, *bad, e.duration, e.dt, e.truthFormulation);
-  const auto readings = mbobs::synthesizeMeasurements(factory.sensors(*truth, set, StudyFactory::Side::truth), g,
-                                                      mbobs::runner::repetitionSeed(e.seed, 0));
-  const auto sensors = factory.sensors(*bad, set, StudyFactory::Side::filter);
+  const mbobs_test::CarParkScenario scenario(e, set);
+  const auto& factory = *scenario.factory;
+  const auto& bad = scenario.model;
+  const auto& readings = scenario.readings;
+  const auto& sensors = scenario.sensors;
   const int dependent = bad->dependentIndices().front();
   mbobs::SensorSet everyStepFull;
   for (std::size_t i = 0; i < sensors.size(); ++i)

@@ -12,6 +12,7 @@
 #include "mbobs/runner/experiment.hpp"
 #include "mbobs/runner/grid.hpp"
 #include "mbobs/runner/instantiate.hpp"
+#include "car_park_scenario.hpp"
 #include "support/address_sanitizer.hpp"
 
 namespace {
@@ -37,15 +38,14 @@ Figures drive(int set, double duration, double from, const nlohmann::json& chang
     else
       parameters[it.key()] = it.value();
   }
-  StudyFactory factory(e, false);
-  const auto truth = factory.truthModel();
-  const auto bad = factory.filterModel(0);
-  const auto g = mbobs::simulateGroundTruth(*truth, *bad, e.duration, e.dt, e.truthFormulation);
-  const auto readings = mbobs::synthesizeMeasurements(factory.sensors(*truth, set, StudyFactory::Side::truth), g,
-                                                      mbobs::runner::repetitionSeed(e.seed, 0));
-  const auto sensors = factory.sensors(*bad, set, StudyFactory::Side::filter);
+  const mbobs_test::CarParkScenario scenario(e, set);
+  const auto& factory = *scenario.factory;
+  const auto& truth = scenario.truth;
+  const auto& bad = scenario.model;
+  const auto& g = scenario.g;
+  const auto& readings = scenario.readings;
   auto filter = factory.filter(0);
-  filter->initialize(factory.filterSetup(*bad, sensors, 0, set));
+  filter->initialize(factory.filterSetup(*bad, scenario.sensors, 0, set));
   const auto names = bad->outputNames();
   const auto p = static_cast<Eigen::Index>(names.size());
   const int yaw = bad->coordinateIndex("yaw");
