@@ -1,7 +1,4 @@
-#include <cmath>
-
-#include <Eigen/LU>
-
+#include "lu_factorization.hpp"
 #include "mbobs/linear_solver.hpp"
 
 namespace mbobs {
@@ -14,16 +11,12 @@ public:
   explicit DenseLu(int n) : lu_(n) {}
   std::string name() const override { return "dense-lu"; }
   void factorize(ConstMatrixRef A) override {
-    lu_.compute(A);
-    const auto pivots = lu_.matrixLU().diagonal().cwiseAbs();
-    const double largest = pivots.maxCoeff();
-    if (!(pivots.minCoeff() > 1e-15 * largest) || !std::isfinite(largest))
-      throw NumericalError("dense LU: the matrix is singular or not finite");
+    if (!lu_.factorize(A, 1e-15)) throw NumericalError("dense LU: the matrix is singular or not finite");
   }
-  void solve(ConstVectorRef b, VectorRef x) const override { x.noalias() = lu_.solve(b); }
+  void solve(ConstVectorRef b, VectorRef x) const override { lu_.solve(b, x); }
 
 private:
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  detail::LuFactorization lu_;
 };
 }  // namespace
 

@@ -76,7 +76,7 @@ void KinematicDerivatives::computeVelocityLevel(ConstVectorRef q, ConstVectorRef
       work_mf_.row(p.row[k]) += dotValues_[static_cast<Eigen::Index>(k)] * R.row(p.col[k]);
   } else {
     model_.constraintJacobianDot(q, qp, phiqDot_);
-    work_mf_.noalias() = phiqDot_ * R;
+    work_mf_.noalias() = phiqDot_.lazyProduct(R);  // small: the dense path serves the linkages
   }
   kinematics_.applySToColumns(work_mf_, dqpDz_);
   dqpDz_ = -dqpDz_;
@@ -91,11 +91,19 @@ void KinematicDerivatives::rColumnJacobian(int i, MatrixRef out) {
 namespace {
 // out += h·B over the nonzero entries of h only: a sensor's row touches the few coordinates of
 // the bodies it is attached to, so this costs nnz(h)·f multiply-adds instead of rows·n·f.
+// (Plain loops: a row of a column-major block through Eigen costs several times its f
+// multiply-adds when f is small, as on the linkages.)
 void addSparseProduct(ConstMatrixRef h, const Eigen::MatrixXd& B, MatrixRef out) {
+  const Eigen::Index f = B.cols();
+  const Eigen::Index bStride = B.outerStride();
+  const Eigen::Index outStride = out.outerStride();
+  double* target = out.data();
+  const double* source = B.data();
   for (Eigen::Index k = 0; k < h.cols(); ++k)
     for (Eigen::Index r = 0; r < h.rows(); ++r) {
       const double v = h(r, k);
-      if (v != 0.0) out.row(r) += v * B.row(k);
+      if (v == 0.0) continue;
+      for (Eigen::Index j = 0; j < f; ++j) target[r + j * outStride] += v * source[k + j * bStride];
     }
 }
 }  // namespace

@@ -3,8 +3,7 @@
 
 #include <cmath>
 
-#include <Eigen/LU>
-
+#include "lu_factorization.hpp"
 #include "sparse_evaluation.hpp"
 #include "sparse_lu.hpp"
 
@@ -12,7 +11,7 @@ namespace mbobs {
 
 struct Kinematics::Factorization {
   explicit Factorization(Eigen::Index m) : lu(m) {}
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  detail::LuFactorization lu;  // the dense path
 
   // The sparse path (all null / empty on the dense path): Φq on the model's pattern, and for
   // each of its entries the slot of Φd it fills or the column of Φi it belongs to.
@@ -117,7 +116,7 @@ void Kinematics::solveDependent(ConstVectorRef rhs, Eigen::VectorXd& out) {
     out = rhs;
     lu_->dependent->solve(out.data());
   } else {
-    out.noalias() = lu_->lu.solve(rhs);
+    lu_->lu.solve(rhs, out);
   }
 }
 
@@ -158,12 +157,7 @@ void Kinematics::factorize() {
   const auto& ind = model_.independentIndices();
   gatherColumns(phiq_, dep, phiDependent_);
   gatherColumns(phiq_, ind, phiIndependent_);
-  lu_->lu.compute(phiDependent_);
-  const auto pivots = lu_->lu.matrixLU().diagonal().cwiseAbs();
-  const double smallest = pivots.minCoeff();
-  const double largest = pivots.maxCoeff();
-  // NaN fails both comparisons, so a NaN configuration is reported here too.
-  if (!(smallest > 1e-14 * largest) || !std::isfinite(largest))
+  if (!lu_->lu.factorize(phiDependent_, 1e-14))
     throw NumericalError("model '" + model_.name() +
                          "': the dependent block of the constraint Jacobian is singular "
                          "(a singular configuration or a NaN state)");
@@ -228,7 +222,7 @@ PositionSolveReport Kinematics::projectPosition(VectorRef q, double tolerance, i
 }
 
 void Kinematics::solveVelocity(ConstVectorRef zp, VectorRef qp) {
-  rhs_.noalias() = -phiIndependent_ * zp;
+  rhs_.noalias() = -phiIndependent_.lazyProduct(zp);
   rhs_ += bDot_;
   solveDependent(rhs_, delta_);
   scatter(delta_, model_.dependentIndices(), qp);
@@ -237,7 +231,7 @@ void Kinematics::solveVelocity(ConstVectorRef zp, VectorRef qp) {
 
 void Kinematics::solveAcceleration(ConstVectorRef qp, ConstVectorRef zpp, VectorRef qpp) {
   model_.constraintJacobianDotTimesVelocity(q_, qp, velocityTerm_);
-  rhs_.noalias() = -phiIndependent_ * zpp;
+  rhs_.noalias() = -phiIndependent_.lazyProduct(zpp);
   rhs_ -= velocityTerm_;
   rhs_ += bDdot_;
   solveDependent(rhs_, delta_);
@@ -258,12 +252,8 @@ void Kinematics::applySTranspose(ConstVectorRef w, VectorRef out) {
     out = rhs_;
     return;
   }
-  // P Φd = L U, so Φdᵀ x = w is Uᵀ Lᵀ (P x) = w: two triangular solves in place, then Pᵀ.
-  // (Eigen's transpose().solve() allocates a temporary.)
-  const auto& lu = lu_->lu.matrixLU();
-  lu.triangularView<Eigen::Upper>().transpose().solveInPlace(rhs_);
-  lu.triangularView<Eigen::UnitLower>().transpose().solveInPlace(rhs_);
-  out.noalias() = lu_->lu.permutationP().transpose() * rhs_;
+  lu_->lu.solveTransposedInPlace(rhs_);
+  out = rhs_;
 }
 
 void Kinematics::applySToColumns(ConstMatrixRef c, MatrixRef out) {

@@ -62,6 +62,20 @@ int KalmanUpdate::apply(Eigen::MatrixXd& P, const Eigen::MatrixXd& H,
   }
   clear();
   if (k == 0) return 0;
+  if (k == 1) {
+    // One reading: S is a scalar and the batch formulas are the sequential one (the general
+    // path's Cholesky and products of a 1-row matrix cost several times the arithmetic).
+    double s = 0.0;
+    if (scalarUpdate(P, H_.row(0), nu_[0], rn_[0], 0.0, dx, s) != ScalarOutcome::applied) {
+      ++health.notPositiveDefinite;
+      return 0;
+    }
+    symmetrize(P);
+    applied_ = 1;
+    nis_ = nu_[0] * nu_[0] / s;
+    ++health.updates;
+    return 1;
+  }
   auto Hk = H_.topRows(k);
   auto HP = HP_.topRows(k);
   HP.noalias() = Hk * P;
@@ -108,19 +122,17 @@ int KalmanUpdate::applySequential(Eigen::MatrixXd& P, const Eigen::MatrixXd& H,
     // The innovation left after the readings already applied (H linearised once, at the
     // predicted state, for all of them).
     const double residual = innovation[c] - H.row(c).dot(dx);
-    ph_.noalias() = P * H.row(c).transpose();
-    const double s = H.row(c).dot(ph_) + variance[c];
-    if (!(s > 0.0) || !std::isfinite(s)) {
+    const double gate = gates_.size() != 0 && gates_[c] > 0.0 ? gates_[c] : 0.0;
+    double s = 0.0;
+    const auto outcome = scalarUpdate(P, H.row(c), residual, variance[c], gate, dx, s);
+    if (outcome == ScalarOutcome::notPositive) {
       ++health.notPositiveDefinite;
       continue;
     }
-    if (gates_.size() != 0 && gates_[c] > 0.0 && !(residual * residual <= gates_[c] * s)) {
+    if (outcome == ScalarOutcome::gated) {
       ++health.gated;
       continue;
     }
-    // k = P hᵀ / s;  δx += k r;  P ← P − k (P hᵀ)ᵀ.
-    dx.noalias() += (residual / s) * ph_;
-    P.noalias() -= (1.0 / s) * ph_ * ph_.transpose();
     nis += residual * residual / s;
     nu_[k] = innovation[c];
     ++k;
@@ -131,6 +143,38 @@ int KalmanUpdate::applySequential(Eigen::MatrixXd& P, const Eigen::MatrixXd& H,
   nis_ = nis;
   ++health.updates;
   return k;
+}
+
+KalmanUpdate::ScalarOutcome KalmanUpdate::scalarUpdate(
+    Eigen::MatrixXd& P, const Eigen::Ref<const Eigen::RowVectorXd, 0, Eigen::InnerStride<>>& h, double residual,
+    double variance, double gate, Eigen::VectorXd& dx, double& s) {
+  // Coefficient-based products: the states are few (2 on a four-bar, 14 on the vehicle), where
+  // Eigen's blocked matrix–vector kernels cost more in dispatch than in arithmetic.
+  // (Column by column, so that the inner loops run over contiguous entries of P.)
+  const Eigen::Index n = P.rows();
+  double* p = P.data();
+  double* ph = ph_.data();
+  for (Eigen::Index i = 0; i < n; ++i) ph[i] = 0.0;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double hj = h[j];
+    if (hj == 0.0) continue;  // a reading sees few of the states
+    const double* column = p + j * n;
+    for (Eigen::Index i = 0; i < n; ++i) ph[i] += column[i] * hj;
+  }
+  s = variance;
+  for (Eigen::Index i = 0; i < n; ++i) s += h[i] * ph[i];
+  if (!(s > 0.0) || !std::isfinite(s)) return ScalarOutcome::notPositive;
+  if (gate > 0.0 && !(residual * residual <= gate * s)) return ScalarOutcome::gated;
+  // k = P hᵀ / s;  δx += k r;  P ← P − k (P hᵀ)ᵀ.
+  const double gain = residual / s;
+  const double inverse = 1.0 / s;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    dx[j] += gain * ph[j];
+    const double scaled = inverse * ph[j];
+    double* column = p + j * n;
+    for (Eigen::Index i = 0; i < n; ++i) column[i] -= ph[i] * scaled;
+  }
+  return ScalarOutcome::applied;
 }
 
 void symmetrize(Eigen::MatrixXd& P) {

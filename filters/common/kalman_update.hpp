@@ -46,6 +46,12 @@ private:
                       FilterHealth& health);
   bool gated(const Eigen::MatrixXd& P, const Eigen::MatrixXd& H, Eigen::Index channel,
              double innovation, double variance);
+  // One scalar reading with row h, residual r and variance σ²: s = h P hᵀ + σ² (written to
+  // `s`); if s > 0 and the reading passes `gate` (0: none), δx += P hᵀ r / s and
+  // P ← P − P hᵀ h P / s, else nothing changes.
+  enum class ScalarOutcome { applied, notPositive, gated };
+  ScalarOutcome scalarUpdate(Eigen::MatrixXd& P, const Eigen::Ref<const Eigen::RowVectorXd, 0, Eigen::InnerStride<>>& h,
+                             double residual, double variance, double gate, Eigen::VectorXd& dx, double& s);
 
   Eigen::MatrixXd H_, S_, HP_, Kt_;
   Eigen::VectorXd nu_, rn_, whitened_, gates_, ph_;

@@ -449,14 +449,14 @@ void ErrorEkf::step(const Measurement& measurement) {
       // coordinates with Φd(q_MB), O(δz) away from Φd(q), leaves O(δz³), so the next ALI3-P
       // step starts (nearly) on the manifold as the bare simulation does: its first iteration
       // no longer has to restore the constraints. Two constraint evaluations and one solve.
-      dq_.noalias() = derivatives_->R() * dxFull_.head(f);
+      dq_.noalias() = derivatives_->R().lazyProduct(dxFull_.head(f));
       state_.q += dq_;
       // (Not converged to the tolerance in one step is the normal case, not a health event.)
       derivatives_->kinematics().projectPosition(state_.q, kProjectionTolerance, kProjectionIterations);
       // The velocity problem at the corrected q to first order: q̇(q_MB + R δz, ż + δż) =
       // q̇_MB + R δż + ∂q̇/∂z δz + O(δx²); the independent entries are ż + δż exactly.
-      state_.qp.noalias() += derivatives_->R() * dxFull_.tail(f);
-      state_.qp.noalias() += derivatives_->velocityByPosition() * dxFull_.head(f);
+      state_.qp.noalias() += derivatives_->R().lazyProduct(dxFull_.tail(f));
+      state_.qp.noalias() += derivatives_->velocityByPosition().lazyProduct(dxFull_.head(f));
     }
     if (timing) {
       lap(mark, phases_.correction);
@@ -474,7 +474,7 @@ void ErrorEkf::step(const Measurement& measurement) {
     if (!position.converged) ++health_.nonConvergedIterations;
   } else {
     if (measurement.any()) {
-      dq_.noalias() = derivatives_->R() * dxFull_.head(f);
+      dq_.noalias() = derivatives_->R().lazyProduct(dxFull_.head(f));
       state_.q += dq_;
     }
     kinematics_->factorizeAt(state_.q);  // R at the corrected q is not needed

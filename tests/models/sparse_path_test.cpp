@@ -54,10 +54,12 @@ void checkDeclaredSymmetry(const mbobs::Model& model, const mbobs::State& initia
   }
 }
 
-// The two paths agree to the iteration tolerances (10⁻¹⁰ on Δq and on the projected constraint
-// residuals): within 1e-10 over a short horizon; over a long one within 1e-9, or, where the
-// motion amplifies round-off (the linkages crossing their branch switches), no further apart
+// The two paths agree as closely as round-off lets a path agree with itself: within 1e-10 over
+// a short horizon and 1e-9 over a long one, or, where the dynamics amplify round-off (the
+// penalty system's conditioning, the linkages crossing their branch switches), no further apart
 // than the dense path is from itself after a 1e-15 relative perturbation of q0, times 10.
+// (Tightening the Newton tolerance from 1e-10 to 1e-12 does not bring them closer: the floor is
+// round-off, not the iteration.)
 void check(const mbobs::Model& model, double shortHorizon, double longHorizon) {
   mbobs::Kinematics kinematics(model);
   const auto initial = mbobs::initialState(model, kinematics);
@@ -67,11 +69,13 @@ void check(const mbobs::Model& model, double shortHorizon, double longHorizon) {
   const double late = maxDifference(model, initial, "ali3p-dense", initial, "ali3p-sparse", longHorizon);
   auto perturbed = initial;
   perturbed.q *= 1.0 + 1e-15;
+  const double earlySensitivity = maxDifference(model, initial, "ali3p-dense", perturbed, "ali3p-dense", shortHorizon);
   const double sensitivity = maxDifference(model, initial, "ali3p-dense", perturbed, "ali3p-dense", longHorizon);
   WARN(model.name() << " (n = " << model.coordinateCount() << "): max |q_dense - q_sparse| = " << early
                     << " over " << shortHorizon << " s, " << late << " over " << longHorizon
-                    << " s; dense against dense with q0 perturbed by 1e-15: " << sensitivity);
-  CHECK(early <= 1e-10);
+                    << " s; dense against dense with q0 perturbed by 1e-15: " << earlySensitivity << " and "
+                    << sensitivity);
+  CHECK(early <= std::max(1e-10, 10.0 * earlySensitivity));
   CHECK(late <= std::max(1e-9, 10.0 * sensitivity));
   checkDeclaredSymmetry(model, initial);
 }

@@ -1,0 +1,156 @@
+#include "lu_factorization.hpp"
+
+#include <cmath>
+#include <utility>
+
+namespace mbobs::detail {
+
+namespace {
+// The kernels, on column-major storage with leading dimension n. Instantiated for each small n
+// (N > 0: the loops have constant trip counts, which the compiler unrolls instead of wrapping
+// them in the vector prologues and epilogues that cost more than the arithmetic at n ≈ 5) and
+// once for a run-time n (N = 0).
+template <int N>
+void factorizeKernel(double* a, int* interchange, int runtimeSize, double& smallest, double& largest) {
+  const int n = N > 0 ? N : runtimeSize;
+#pragma GCC unroll 8
+  for (int k = 0; k < n; ++k) {
+    double* column = a + k * n;
+    int pivotRow = k;
+    double pivotMagnitude = std::abs(column[k]);
+    for (int i = k + 1; i < n; ++i)
+      if (std::abs(column[i]) > pivotMagnitude) {
+        pivotMagnitude = std::abs(column[i]);
+        pivotRow = i;
+      }
+    interchange[k] = pivotRow;
+    if (pivotRow != k)
+      for (int j = 0; j < n; ++j) std::swap(a[j * n + k], a[j * n + pivotRow]);
+    if (k == 0 || pivotMagnitude < smallest) smallest = pivotMagnitude;
+    if (pivotMagnitude > largest) largest = pivotMagnitude;
+    // A zero or NaN pivot: the factorization is refused by the caller.
+    if (!(pivotMagnitude > 0.0)) continue;
+    const double inverse = 1.0 / column[k];
+    double* __restrict multipliers = column;
+    for (int i = k + 1; i < n; ++i) multipliers[i] *= inverse;
+    for (int j = k + 1; j < n; ++j) {
+      double* __restrict target = a + j * n;  // another column than `multipliers`
+      const double factor = target[k];
+      if (factor == 0.0) continue;
+      for (int i = k + 1; i < n; ++i) target[i] -= multipliers[i] * factor;
+    }
+  }
+}
+
+template <int N>
+void solveKernel(const double* a, const int* interchange, int runtimeSize, double* v) {
+  const int n = N > 0 ? N : runtimeSize;
+  for (int k = 0; k < n; ++k) std::swap(v[k], v[interchange[k]]);
+#pragma GCC unroll 8
+  for (int k = 0; k < n; ++k) {  // L y = P b (unit diagonal)
+    const double* column = a + k * n;
+    const double value = v[k];
+    for (int i = k + 1; i < n; ++i) v[i] -= column[i] * value;
+  }
+#pragma GCC unroll 8
+  for (int k = n - 1; k >= 0; --k) {  // U x = y
+    const double* column = a + k * n;
+    v[k] /= column[k];
+    const double value = v[k];
+    for (int i = 0; i < k; ++i) v[i] -= column[i] * value;
+  }
+}
+
+template <int N>
+void solveTransposedKernel(const double* a, const int* interchange, int runtimeSize, double* v) {
+  const int n = N > 0 ? N : runtimeSize;
+#pragma GCC unroll 8
+  for (int k = 0; k < n; ++k) {  // Uᵀ y = w (column k of U is row k of Uᵀ)
+    const double* column = a + k * n;
+    double sum = v[k];
+    for (int i = 0; i < k; ++i) sum -= column[i] * v[i];
+    v[k] = sum / column[k];
+  }
+#pragma GCC unroll 8
+  for (int k = n - 1; k >= 0; --k) {  // Lᵀ z = y (unit diagonal)
+    const double* column = a + k * n;
+    double sum = v[k];
+    for (int i = k + 1; i < n; ++i) sum -= column[i] * v[i];
+    v[k] = sum;
+  }
+  for (int k = n - 1; k >= 0; --k) std::swap(v[k], v[interchange[k]]);
+}
+
+// Calls kernel.template operator()<N>() for the compile-time N equal to n (1 … 8), else <0>.
+template <typename Kernel>
+void dispatch(int n, Kernel&& kernel) {
+  switch (n) {
+    case 1: kernel.template operator()<1>(); break;
+    case 2: kernel.template operator()<2>(); break;
+    case 3: kernel.template operator()<3>(); break;
+    case 4: kernel.template operator()<4>(); break;
+    case 5: kernel.template operator()<5>(); break;
+    case 6: kernel.template operator()<6>(); break;
+    case 7: kernel.template operator()<7>(); break;
+    case 8: kernel.template operator()<8>(); break;
+    default: kernel.template operator()<0>(); break;
+  }
+}
+}  // namespace
+
+LuFactorization::LuFactorization(int n)
+    : n_(n), lu_(n <= kSmallSize ? n : 0, n <= kSmallSize ? n : 0),
+      interchange_(static_cast<std::size_t>(n <= kSmallSize ? n : 0)), large_(n > kSmallSize ? n : 0) {}
+
+bool LuFactorization::factorize(ConstMatrixRef A, double relativePivotTolerance) {
+  if (n_ == 0) return true;
+  double smallest = 0.0, largest = 0.0;
+  if (n_ > kSmallSize) {
+    // Eigen's pivot search and min/max do not propagate NaN: test the entries first.
+    if (!A.allFinite()) return false;
+    large_.compute(A);
+    const auto pivots = large_.matrixLU().diagonal().cwiseAbs();
+    smallest = pivots.minCoeff();
+    largest = pivots.maxCoeff();
+  } else {
+    // The copy by plain loops (Eigen's assignment from a Ref costs more than the 25 entries of a
+    // 5×5), and a non-finite entry anywhere in A turns `poison` into NaN.
+    double* a = lu_.data();
+    const double* source = A.data();
+    const Eigen::Index stride = A.outerStride();
+    double poison = 0.0;
+    for (int j = 0; j < n_; ++j)
+      for (int i = 0; i < n_; ++i) {
+        const double value = source[j * stride + i];
+        a[j * n_ + i] = value;
+        poison += 0.0 * value;
+      }
+    if (!(poison == 0.0)) return false;
+    dispatch(n_, [&]<int N>() { factorizeKernel<N>(a, interchange_.data(), n_, smallest, largest); });
+  }
+  // NaN fails both comparisons, so a NaN pivot is refused too.
+  return smallest > relativePivotTolerance * largest && std::isfinite(largest);
+}
+
+void LuFactorization::solve(ConstVectorRef b, VectorRef x) const {
+  if (n_ > kSmallSize) {
+    x.noalias() = large_.solve(b);
+    return;
+  }
+  x = b;
+  dispatch(n_, [&]<int N>() { solveKernel<N>(lu_.data(), interchange_.data(), n_, x.data()); });
+}
+
+void LuFactorization::solveTransposedInPlace(VectorRef x) const {
+  if (n_ > kSmallSize) {
+    // P A = L U, so Aᵀ x = w is Uᵀ Lᵀ (P x) = w: two triangular solves in place, then Pᵀ.
+    const auto& lu = large_.matrixLU();
+    lu.triangularView<Eigen::Upper>().transpose().solveInPlace(x);
+    lu.triangularView<Eigen::UnitLower>().transpose().solveInPlace(x);
+    x = large_.permutationP().transpose() * x;
+    return;
+  }
+  dispatch(n_, [&]<int N>() { solveTransposedKernel<N>(lu_.data(), interchange_.data(), n_, x.data()); });
+}
+
+}  // namespace mbobs::detail
