@@ -24,8 +24,26 @@ KinematicDerivatives::KinematicDerivatives(const Model& model, PositionSolverOpt
   if (kinematics_.usesSparsePath()) {
     sparse_ = std::make_unique<detail::SparseEvaluation>(model);
     dotValues_.resize(static_cast<Eigen::Index>(sparse_->jacobianPattern().size()));
+    accelerationDotValues_.resize(dotValues_.size());
   }
 }
+
+namespace {
+// out(r, :) += Σ over the pattern entries (r, c) of values[k]·B(c, :) (out m×f, B n×f): a
+// product with a matrix that lives on the Jacobian's pattern, nnz·f multiply-adds.
+void addPatternProduct(const SparsityPattern& pattern, const Eigen::VectorXd& values, double scale,
+                       const Eigen::MatrixXd& B, Eigen::MatrixXd& out) {
+  const Eigen::Index f = B.cols(), bStride = B.outerStride(), outStride = out.outerStride();
+  const double* source = B.data();
+  double* target = out.data();
+  for (std::size_t k = 0; k < pattern.size(); ++k) {
+    const double v = scale * values[static_cast<Eigen::Index>(k)];
+    if (v == 0.0) continue;
+    const Eigen::Index r = pattern.row[k], c = pattern.col[k];
+    for (Eigen::Index j = 0; j < f; ++j) target[r + j * outStride] += v * source[c + j * bStride];
+  }
+}
+}  // namespace
 
 KinematicDerivatives::~KinematicDerivatives() = default;
 
@@ -35,9 +53,15 @@ void KinematicDerivatives::compute(ConstVectorRef q, ConstVectorRef qp, ConstVec
   kinematics_.setTime(t);
   kinematics_.setConfiguration(q);
   const auto& R = kinematics_.R();
-  model_.constraintJacobianDot(q, qp, phiqDot_);
   // ∂q̇/∂z = −S Φ̇q R
-  work_mf_.noalias() = phiqDot_ * R;
+  if (sparse_) {
+    sparse_->jacobianDot(q, qp, dotValues_);
+    work_mf_.setZero();
+    addPatternProduct(sparse_->jacobianPattern(), dotValues_, 1.0, R, work_mf_);
+  } else {
+    model_.constraintJacobianDot(q, qp, phiqDot_);
+    work_mf_.noalias() = phiqDot_ * R;
+  }
   kinematics_.applySToColumns(work_mf_, dqpDz_);
   dqpDz_ = -dqpDz_;
   // ∂q̈/∂ż = S c_q̇ R with c_q̇ = −2 Φ̇q
@@ -55,10 +79,25 @@ void KinematicDerivatives::compute(ConstVectorRef q, ConstVectorRef qp, ConstVec
   work_n_.noalias() = R * zpp_;
   work_n_ += Sc_;  // q̈ with the given z̈
   model_.velocityTermJacobian(q, qp, cq_);
-  model_.constraintJacobianDot(q, work_n_, work_mn_);
-  work_mn_ = -cq_ - work_mn_;  // c_q − Φ̇q(q, q̈)
-  work_mf_.noalias() = work_mn_ * R;
-  work_mf_.noalias() -= 2.0 * phiqDot_ * dqpDz_;
+  if (sparse_) {
+    // Every derivative of constraint i lives in the columns of the coordinates it depends on,
+    // row i of Φq's pattern: c_q and Φ̇q(q, q̈) included, so the products run over the pattern
+    // (nnz·f instead of m·n·f; the dense c_q is read there only).
+    const auto& pattern = sparse_->jacobianPattern();
+    sparse_->jacobianDot(q, work_n_, accelerationDotValues_);
+    for (std::size_t k = 0; k < pattern.size(); ++k) {
+      auto& value = accelerationDotValues_[static_cast<Eigen::Index>(k)];
+      value = -cq_(pattern.row[k], pattern.col[k]) - value;  // c_q − Φ̇q(q, q̈)
+    }
+    work_mf_.setZero();
+    addPatternProduct(pattern, accelerationDotValues_, 1.0, R, work_mf_);
+    addPatternProduct(pattern, dotValues_, -2.0, dqpDz_, work_mf_);
+  } else {
+    model_.constraintJacobianDot(q, work_n_, work_mn_);
+    work_mn_ = -cq_ - work_mn_;  // c_q − Φ̇q(q, q̈)
+    work_mf_.noalias() = work_mn_ * R;
+    work_mf_.noalias() -= 2.0 * phiqDot_ * dqpDz_;
+  }
   kinematics_.applySToColumns(work_mf_, dqppDz_);
 }
 
@@ -71,9 +110,7 @@ void KinematicDerivatives::computeVelocityLevel(ConstVectorRef q, ConstVectorRef
   if (sparse_) {
     sparse_->jacobianDot(q, qp, dotValues_);
     work_mf_.setZero();
-    const auto& p = sparse_->jacobianPattern();
-    for (std::size_t k = 0; k < p.size(); ++k)
-      work_mf_.row(p.row[k]) += dotValues_[static_cast<Eigen::Index>(k)] * R.row(p.col[k]);
+    addPatternProduct(sparse_->jacobianPattern(), dotValues_, 1.0, R, work_mf_);
   } else {
     model_.constraintJacobianDot(q, qp, phiqDot_);
     work_mf_.noalias() = phiqDot_.lazyProduct(R);  // small: the dense path serves the linkages

@@ -1,5 +1,6 @@
 #include "sparse_evaluation.hpp"
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,16 @@ void check(const SparsityPattern& p, int rows, int cols, const Model& model, con
     if (p.row[k] < 0 || p.row[k] >= rows || p.col[k] < 0 || p.col[k] >= cols)
       throw InputError("model '" + model.name() + "': the sparsity pattern of " + what +
                        " has an entry outside the matrix");
+  // One value per entry: an entry listed twice would have its value split or counted twice by
+  // the evaluations that read a dense matrix on the pattern.
+  std::vector<long long> keys(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) keys[k] = static_cast<long long>(p.col[k]) * rows + p.row[k];
+  std::sort(keys.begin(), keys.end());
+  const auto repeated = std::adjacent_find(keys.begin(), keys.end());
+  if (repeated != keys.end())
+    throw InputError("model '" + model.name() + "': the sparsity pattern of " + what + " has entry (" +
+                     std::to_string(*repeated % rows) + ", " + std::to_string(*repeated / rows) +
+                     ") twice: expected each entry once");
 }
 }  // namespace
 

@@ -94,7 +94,7 @@ TEST_CASE("sparse path: ALI3-P gives the dense trajectory on the four-bar", "[fo
 // A model's force pattern must list both triangles (the Cholesky tangent sums each pair once,
 // the LU one stores both): a plugin's pattern with an entry but not its transpose is refused
 // when the sparse path is built, naming the entry.
-TEST_CASE("sparse path: a force pattern without its transpose or with an entry outside the matrix is refused", "[formulations][sparse]") {
+TEST_CASE("sparse path: a force pattern without its transpose, with an entry outside the matrix or with an entry twice is refused", "[formulations][sparse]") {
   // The four-bar with a force pattern of (4, 4) and one more entry.
   class ExtraForceEntry final : public mbobs_test::ForwardingModel {
   public:
@@ -126,6 +126,10 @@ TEST_CASE("sparse path: a force pattern without its transpose or with an entry o
   const ExtraForceEntry outside(fourbar, "outside-entry", 5, 0);  // row 5 of a 5×5 matrix
   CHECK_THROWS_WITH(mbobs::makeAli3p(outside, sparse),
                     "model 'outside-entry': the sparsity pattern of the force Jacobians has an entry outside the matrix");
+  const ExtraForceEntry twice(fourbar, "entry-twice", 4, 4);
+  CHECK_THROWS_WITH(mbobs::makeAli3p(twice, sparse),
+                    "model 'entry-twice': the sparsity pattern of the force Jacobians has entry (4, 4) twice: expected "
+                    "each entry once");
 }
 
 #ifdef MBOBS_HAVE_FIVEBAR

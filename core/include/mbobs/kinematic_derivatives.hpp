@@ -30,7 +30,7 @@ public:
 
   /// Only R and ∂q̇/∂z at (q, q̇): what the sensor Jacobians need when no sensor depends on q̈
   /// (SensorSet::dependsOnAcceleration() false). Costs f + f solves with Φd and one Φ̇q·R
-  /// (sparse on the sparse path) instead of compute()'s 2f + 1 solves and m×n products. Until
+  /// (sparse on the sparse path) instead of compute()'s 2f + 1 solves and two more products. Until
   /// the next compute(), independentJacobians() leaves out the ∂q̈ terms (they are multiplied
   /// by hq̈ = 0) and the acceleration accessors are not valid.
   void computeVelocityLevel(ConstVectorRef q, ConstVectorRef qp, double t = 0.0);
@@ -54,7 +54,8 @@ private:
   const Model& model_;
   Kinematics kinematics_;
   std::unique_ptr<detail::SparseEvaluation> sparse_;  ///< on the sparse path: Φ̇q on its pattern
-  Eigen::VectorXd dotValues_;
+  Eigen::VectorXd dotValues_;              ///< Φ̇q(q, q̇) on the pattern
+  Eigen::VectorXd accelerationDotValues_;  ///< c_q − Φ̇q(q, q̈) on the pattern
   bool velocityLevelOnly_ = false;
   Eigen::MatrixXd phiqDot_;      // Φ̇q(q, q̇), m×n
   Eigen::MatrixXd work_mn_;      // m×n scratch

@@ -182,7 +182,9 @@ public:
   /// still allocates nothing per step) and pick the pattern entries from them.
   virtual bool hasSparseStructure() const { return false; }
   /// Entries of Φq (m×n) that may be non-zero at some q, every branch of a switching
-  /// constraint included. Φ̇q(q, v) has its non-zeros within the same pattern. Default: dense.
+  /// constraint included. Φ̇q(q, v) and ∂(Φ̇q q̇)/∂q have their non-zeros within the same
+  /// pattern (any derivative of constraint i lives in the columns it depends on); the sparse
+  /// kinematic derivatives read them there only. Default: dense.
   virtual SparsityPattern constraintJacobianPattern() const;
   /// Entries of M(q) (n×n), listed in both triangles. Default: dense.
   virtual SparsityPattern massMatrixPattern() const;
