@@ -49,21 +49,9 @@ KinematicDerivatives::~KinematicDerivatives() = default;
 
 void KinematicDerivatives::compute(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp,
                                    double t) {
+  computeVelocityLevel(q, qp, t);  // R, ∂q̇/∂z = −S Φ̇q R, and Φ̇q(q, q̇) for below
   velocityLevelOnly_ = false;
-  kinematics_.setTime(t);
-  kinematics_.setConfiguration(q);
   const auto& R = kinematics_.R();
-  // ∂q̇/∂z = −S Φ̇q R
-  if (sparse_) {
-    sparse_->jacobianDot(q, qp, dotValues_);
-    work_mf_.setZero();
-    addPatternProduct(sparse_->jacobianPattern(), dotValues_, 1.0, R, work_mf_);
-  } else {
-    model_.constraintJacobianDot(q, qp, phiqDot_);
-    work_mf_.noalias() = phiqDot_ * R;
-  }
-  kinematics_.applySToColumns(work_mf_, dqpDz_);
-  dqpDz_ = -dqpDz_;
   // ∂q̈/∂ż = S c_q̇ R with c_q̇ = −2 Φ̇q
   dqppDzp_ = 2.0 * dqpDz_;
   // c = −Φ̇q q̇ + b̈ and c_q = −∂(Φ̇q q̇)/∂q. Column i of ∂q̈/∂z is
