@@ -57,6 +57,8 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   const std::string transition = reader.string("transition", "kinematic");
   const bool refreshGiven = reader.has("sensitivity_refresh_steps");
   const int sensitivityRefresh = reader.integer("sensitivity_refresh_steps", 1);
+  const bool linearisationRefreshGiven = reader.has("linearisation_refresh_steps");
+  const int linearisationRefresh = reader.integer("linearisation_refresh_steps", 1);
   const std::vector<std::string> quasiStaticNames = dofNameList(reader, "quasi_static_dofs");
   const std::vector<std::string> excluded = dofNameList(reader, "excluded_dofs");
   const std::vector<std::string> kinematicDofs = dofNameList(reader, "acceleration_kinematic_dofs");
@@ -78,6 +80,9 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   if (sensitivityRefresh < 1)
     throw InputError(reader.locationOf("sensitivity_refresh_steps") + ": expected an integer ≥ 1, got " +
                      std::to_string(sensitivityRefresh));
+  if (linearisationRefresh < 1)
+    throw InputError(reader.locationOf("linearisation_refresh_steps") + ": expected an integer ≥ 1, got " +
+                     std::to_string(linearisationRefresh));
   if (updateMode != "batch" && updateMode != "sequential")
     throw InputError(reader.locationOf("update") + ": expected \"batch\" or \"sequential\", got \"" +
                      updateMode + "\"");
@@ -99,6 +104,12 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
                      "\"");
   positionProblemCorrection_ = correction == "position_problem";
   projectedCorrection_ = correction == "projected";
+  if (linearisationRefreshGiven && linearisationRefresh > 1 && !positionProblemCorrection_)
+    throw InputError(reader.locationOf("linearisation_refresh_steps") +
+                     ": expected 1 with \"correction\": \"" + correction +
+                     "\" (it corrects through R at every step with readings, so the linearisation is "
+                     "fresh anyway), got " + std::to_string(linearisationRefresh));
+  linearisationRefresh_ = linearisationRefresh;
   resolved_ = nlohmann::json::object();
   noise.writeTo(resolved_);
   resolved_["formulation"] = formulation;
@@ -112,6 +123,7 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   resolved_["transition"] = transition;
   resolved_["quasi_static_dofs"] = quasiStaticNames;
   if (transition == "dynamic" || !quasiStaticNames.empty()) resolved_["sensitivity_refresh_steps"] = sensitivityRefresh;
+  resolved_["linearisation_refresh_steps"] = linearisationRefresh;
 
   const int n = model_->coordinateCount();
   const int f = model_->dofCount();
@@ -190,6 +202,10 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   P_.diagonal().tail(e) = perDof.initVarZp;
   Qd_ = vanLoanPlantNoise(perDof.qa, perDof.qb, dt_);
   Hfull_.resize(p, 2 * f);
+  Hlinear_ = Eigen::MatrixXd::Zero(p, 2 * f);
+  linearisedAt_.assign(static_cast<std::size_t>(p), kNeverLinearised);
+  rowNeedsLinearisation_ = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(p, false);
+  stepIndex_ = 0;
   H_.resize(p, 2 * e);
   hzpp_.resize(p, f);
   // Rows of sensors without a reading keep their last values (SensorSet::jacobians with a
@@ -228,12 +244,12 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   health_ = {};
 }
 
-bool ErrorEkf::readingsSeeDependentCoordinates(const Eigen::Array<bool, Eigen::Dynamic, 1>& available) const {
-  for (Eigen::Index c = 0; c < available.size(); ++c) {
-    if (!available[c]) continue;
-    for (const int d : model_->dependentIndices())
-      if (hq_(c, d) != 0.0 || hqp_(c, d) != 0.0 || hqpp_(c, d) != 0.0) return true;
-  }
+bool ErrorEkf::needsLinearisation(Eigen::Index channel) const {
+  for (const int d : model_->dependentIndices())
+    if (hq_(channel, d) != 0.0 || hqp_(channel, d) != 0.0 || hqpp_(channel, d) != 0.0) return true;
+  if (dynamicAcceleration_)
+    for (Eigen::Index k = 0; k < hqpp_.cols(); ++k)
+      if (hqpp_(channel, k) != 0.0) return true;
   return false;
 }
 
@@ -330,6 +346,7 @@ void lap(PhaseClock::time_point& mark, double& total) {
 }  // namespace
 
 void ErrorEkf::step(const Measurement& measurement) {
+  ++stepIndex_;
   const int f = model_->dofCount();
   const auto& ind = model_->independentIndices();
   const bool timing = phaseTiming_;  // off: four untaken branches per step
@@ -369,41 +386,57 @@ void ErrorEkf::step(const Measurement& measurement) {
     const auto& available = measurement.available;
     sensors_->measure(state_.q, state_.qp, state_.qpp, predicted_, available);
     sensors_->jacobians(state_.q, state_.qp, state_.qpp, hq_, hqp_, hqpp_, available);
+    // A reading that sees a dependent coordinate (or, with the dynamic acceleration Jacobian,
+    // an acceleration) needs the linearisation: R and ∂q̇/∂z (and ∂q̈/∂z and the sensitivity).
+    // Its row of H is re-evaluated once it is linearisation_refresh_steps old; readings of
+    // independent coordinates alone (a vehicle's wheel Hall sensors) need none of it: R's
+    // independent rows are the identity and those of ∂q̇/∂z, ∂q̈/∂z zero, so their H is the
+    // sensors' own independent columns, exactly, at every step.
+    bool stale = false;
+    for (Eigen::Index c = 0; c < available.size(); ++c) {
+      if (!available[c]) continue;
+      const bool needs = needsLinearisation(c);
+      rowNeedsLinearisation_[c] = needs;
+      stale = stale || (needs && stepIndex_ - linearisedAt_[static_cast<std::size_t>(c)] >= linearisationRefresh_);
+    }
     // The dynamic transition and the quasi-static response are refreshed from the sensitivity
     // at this predicted state: at every step that evaluates it for the acceleration readings,
     // else every n-th reading step.
-    const bool linearised = dynamicTransition_ || !quasiStaticColumns_.empty();
+    const bool linearisedModel = dynamicTransition_ || !quasiStaticColumns_.empty();
+    const bool linearise = !positionProblemCorrection_ || stale;  // the other corrections go through R
     const bool refresh =
-        linearised && (dynamicAcceleration_ || ++readingStepsSinceSensitivity_ >= sensitivityRefresh_ ||
-                       (!quasiStaticColumns_.empty() && !haveQuasiStatic_));
-    // R and ∂q̇/∂z (and ∂q̈/∂z) are needed by readings that see a dependent coordinate, by the
-    // sensitivity, and by the corrections through R. Readings of independent coordinates alone
-    // (a vehicle's wheel Hall sensors) need none of them: R's independent rows are the identity
-    // and those of ∂q̇/∂z, ∂q̈/∂z are zero, so H is the sensors' own independent columns, exactly.
-    if (dynamicAcceleration_ || refresh || !positionProblemCorrection_ || readingsSeeDependentCoordinates(available)) {
+        linearisedModel && ((dynamicAcceleration_ && linearise) || ++readingStepsSinceSensitivity_ >= sensitivityRefresh_ ||
+                            (!quasiStaticColumns_.empty() && !haveQuasiStatic_));
+    if (linearise || refresh) {
       if (accelerationSensors_)
         derivatives_->compute(state_.q, state_.qp, state_.qpp, state_.t);
       else
         derivatives_->computeVelocityLevel(state_.q, state_.qp, state_.t);
-      derivatives_->independentJacobians(hq_, hqp_, hqpp_, Hfull_.leftCols(f), Hfull_.rightCols(f), hzpp_);
+      derivatives_->independentJacobians(hq_, hqp_, hqpp_, Hlinear_.leftCols(f), Hlinear_.rightCols(f), hzpp_);
+      if (dynamicAcceleration_ || refresh) sensitivity_.compute(state_.q, state_.qp, state_.t, derivatives_->R());
+      if (refresh) {
+        if (dynamicTransition_) buildTransition();
+        if (!quasiStaticColumns_.empty()) buildQuasiStaticResponse();
+        readingStepsSinceSensitivity_ = 0;
+      }
+      if (dynamicAcceleration_) {
+        Hlinear_.leftCols(f).noalias() += hzpp_ * sensitivity_.byPosition();
+        Hlinear_.rightCols(f).noalias() += hzpp_ * sensitivity_.byVelocity();
+      }
+      for (Eigen::Index c = 0; c < available.size(); ++c)
+        if (available[c]) linearisedAt_[static_cast<std::size_t>(c)] = stepIndex_;
+      ++phases_.linearisations;
     } else {
-      for (int k = 0; k < f; ++k) {
-        const auto j = static_cast<Eigen::Index>(ind[static_cast<std::size_t>(k)]);
-        Hfull_.col(k) = hq_.col(j);
-        Hfull_.col(f + k) = hqp_.col(j);
-        hzpp_.col(k) = hqpp_.col(j);
+      for (Eigen::Index c = 0; c < available.size(); ++c) {
+        if (!available[c] || rowNeedsLinearisation_[c]) continue;  // the latter keep their rows
+        for (int k = 0; k < f; ++k) {
+          const auto j = static_cast<Eigen::Index>(ind[static_cast<std::size_t>(k)]);
+          Hlinear_(c, k) = hq_(c, j);
+          Hlinear_(c, f + k) = hqp_(c, j);
+        }
       }
     }
-    if (dynamicAcceleration_ || refresh) sensitivity_.compute(state_.q, state_.qp, state_.t, derivatives_->R());
-    if (refresh) {
-      if (dynamicTransition_) buildTransition();
-      if (!quasiStaticColumns_.empty()) buildQuasiStaticResponse();
-      readingStepsSinceSensitivity_ = 0;
-    }
-    if (dynamicAcceleration_) {
-      Hfull_.leftCols(f).noalias() += hzpp_ * sensitivity_.byPosition();
-      Hfull_.rightCols(f).noalias() += hzpp_ * sensitivity_.byVelocity();
-    }
+    Hfull_ = Hlinear_;
     if (heading_.active()) heading_.addToJacobian(Hfull_, f, state_, ind);
     if (subset_) {
       const int e = static_cast<int>(estimated_.size());

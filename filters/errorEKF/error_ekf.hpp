@@ -37,7 +37,13 @@
 /// by a GPS correction settles on the terrain under its new position instead of keeping its
 /// height, pitch and roll), "sensitivity_refresh_steps" (n ≥ 1, only with "transition":
 /// "dynamic" or "quasi_static_dofs": the linearisation they use is evaluated at every n-th step
-/// with readings, and at every step whose acceleration readings evaluate it anyway). init_var_z, init_var_zp
+/// with readings, and at every step whose acceleration readings evaluate it anyway),
+/// "linearisation_refresh_steps" (n ≥ 1, default 1; above 1 only with "correction":
+/// "position_problem"): the rows of H of readings that need the linearisation (a non-zero of
+/// their sensor Jacobian in a dependent coordinate, or an acceleration with the dynamic
+/// Jacobian: a vehicle's IMU) are re-evaluated, with R, ∂q̇/∂z, ∂q̈/∂z and the sensitivity, once
+/// they are n steps old, and kept in between; h is evaluated afresh at every reading, and rows
+/// of independent coordinates alone are exact at every step. init_var_z, init_var_zp
 /// and the two transition noises may be objects keyed by DOF name (NoiseParameters::PerDof).
 /// Supports FilterSetup::gateChi2.
 ///
@@ -73,6 +79,7 @@ public:
     double dynamics = 0.0, jacobians = 0.0, update = 0.0, correction = 0.0;
     long steps = 0;
     long dynamicsIterations = 0;  ///< Newton iterations of the multibody steps (counted always)
+    long linearisations = 0;      ///< steps that evaluated R, ∂q̇/∂z, … for H (counted always)
   };
   void setPhaseTiming(bool on) { phaseTiming_ = on; }
   const PhaseTimes& phaseTimes() const { return phases_; }
@@ -117,8 +124,18 @@ private:
   Eigen::MatrixXd F_, transitionLhs_, transitionRhs_;
   Eigen::PartialPivLU<Eigen::MatrixXd> transitionLu_;
   void buildTransition();
-  // Whether an available reading's Jacobian has a non-zero in a dependent coordinate's column.
-  bool readingsSeeDependentCoordinates(const Eigen::Array<bool, Eigen::Dynamic, 1>& available) const;
+  // Whether the reading of `channel` needs R, ∂q̇/∂z, ∂q̈/∂z (a non-zero of its sensor Jacobians
+  // in a dependent coordinate's column) or, with the dynamic acceleration Jacobian, the
+  // sensitivity (a non-zero in its ∂h/∂q̈).
+  bool needsLinearisation(Eigen::Index channel) const;
+  // "linearisation_refresh_steps": Hlinear_ holds H without the heading_velocity terms, its rows
+  // that need the linearisation as last evaluated (at step linearisedAt_[channel]).
+  static constexpr long kNeverLinearised = -(1L << 40);
+  int linearisationRefresh_ = 1;
+  long stepIndex_ = 0;
+  std::vector<long> linearisedAt_;
+  Eigen::Array<bool, Eigen::Dynamic, 1> rowNeedsLinearisation_;
+  Eigen::MatrixXd Hlinear_;
   // "quasi_static_dofs": positions in the error state's DOF block of the driving DOFs, the
   // excluded DOFs (positions in independentIndices()), and −K̄_EE⁻¹K̄_Ej.
   std::vector<int> quasiStaticColumns_, excludedDofs_;

@@ -262,7 +262,7 @@ TEST_CASE("errors: an errorEKF penalty that is not positive, or not for ALI3-P",
           {kErrorEkfAt, "parameters/penalty: expected no penalty with \"formulation\": \"matrixr\" (the penalty α is ALI3-P's), got one"});
 }
 
-TEST_CASE("errors: an errorEKF transition out of its choices, a refresh without a linearisation, quasi_static_dofs without excluded DOFs", "[runner][errors]") {
+TEST_CASE("errors: an errorEKF transition out of its choices, a refresh without a linearisation or below 1, quasi_static_dofs without excluded DOFs", "[runner][errors]") {
   refused(errorEkfWith({{"transition", "linear"}}),
           {kErrorEkfAt, "parameters/transition: expected \"kinematic\" or \"dynamic\", got \"linear\""});
   refused(errorEkfWith({{"sensitivity_refresh_steps", 5}}),
@@ -272,6 +272,11 @@ TEST_CASE("errors: an errorEKF transition out of its choices, a refresh without 
           {kErrorEkfAt, "parameters/sensitivity_refresh_steps: expected an integer ≥ 1, got 0"});
   refused(errorEkfWith({{"transition", "dynamic"}, {"sensitivity_refresh_steps", 2.5}}),
           {kErrorEkfAt, "parameters/sensitivity_refresh_steps: expected an integer, got number 2.5"});
+  refused(errorEkfWith({{"linearisation_refresh_steps", 0}, {"correction", "position_problem"}}),
+          {kErrorEkfAt, "parameters/linearisation_refresh_steps: expected an integer ≥ 1, got 0"});
+  refused(errorEkfWith({{"linearisation_refresh_steps", 5}}),
+          {kErrorEkfAt, "parameters/linearisation_refresh_steps: expected 1 with \"correction\": \"first_order\" (it "
+               "corrects through R at every step with readings, so the linearisation is fresh anyway), got 5"});
   refused(errorEkfWith({{"quasi_static_dofs", {"theta"}}}),
           {kErrorEkfAt, "parameters/quasi_static_dofs: expected excluded_dofs to move (the quasi-static response is that of the "
                "excluded DOFs), got none"});

@@ -59,8 +59,13 @@ TEST_CASE("vehicle observer: readings of independent coordinates alone give erro
 
   auto shortcut = factory.filter(0);
   auto full = factory.filter(0);
-  shortcut->initialize(factory.filterSetup(*bad, sensors, 0, set));
-  full->initialize(factory.filterSetup(*bad, everyStepFull, 0, set));
+  // Linearised afresh at every step that needs it (the shipped configuration keeps the rows of
+  // readings that need it for 25 steps, which would hide the full path's work here).
+  auto setup = factory.filterSetup(*bad, sensors, 0, set);
+  setup.parameters["linearisation_refresh_steps"] = 1;
+  shortcut->initialize(setup);
+  setup.sensors = &everyStepFull;
+  full->initialize(setup);
   double largest = 0.0, correction = 0.0;
   for (std::size_t i = 0; i < readings.size(); ++i) {
     const Eigen::VectorXd before = shortcut->estimate().q;
