@@ -51,6 +51,7 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   const double penalty = reader.positiveNumber("penalty", Ali3pOptions{}.penalty);
   const std::string correction = reader.string("correction", "first_order");
   const std::string linearSolverName = reader.string("linear_solver", "auto");
+  const std::string sparseTangentName = reader.string("sparse_tangent", "auto");
   const std::string updateMode = reader.string("update", "batch");
   const std::string startAcceleration = reader.string("start_acceleration", "zero");
   const std::string accelerationJacobian = reader.string("acceleration_jacobian", "kinematic");
@@ -92,9 +93,18 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   } catch (const InputError& e) {
     throw InputError(reader.locationOf("linear_solver") + ": " + e.what());
   }
+  Ali3pOptions::SparseTangent sparseTangent = Ali3pOptions::SparseTangent::automatic;
+  if (sparseTangentName == "cholesky") sparseTangent = Ali3pOptions::SparseTangent::cholesky;
+  else if (sparseTangentName == "lu") sparseTangent = Ali3pOptions::SparseTangent::lu;
+  else if (sparseTangentName != "auto")
+    throw InputError(reader.locationOf("sparse_tangent") + ": expected \"auto\", \"cholesky\" or \"lu\", got \"" +
+                     sparseTangentName + "\"");
   if (formulation != "ali3p" && formulation != "matrixr")
     throw InputError(reader.locationOf("formulation") + ": expected \"ali3p\" or \"matrixr\", got \"" +
                      formulation + "\"");
+  if (reader.has("sparse_tangent") && formulation != "ali3p")
+    throw InputError(reader.locationOf("sparse_tangent") + ": expected no sparse_tangent with \"formulation\": \"" +
+                     formulation + "\" (it is ALI3-P's tangent matrix), got one");
   if (penaltyGiven && formulation != "ali3p")
     throw InputError(reader.locationOf("penalty") + ": expected no penalty with \"formulation\": \"" + formulation +
                      "\" (the penalty α is ALI3-P's), got one");
@@ -116,6 +126,7 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   if (formulation == "ali3p") resolved_["penalty"] = penalty;
   resolved_["correction"] = correction;
   resolved_["linear_solver"] = linearSolverName;
+  if (formulation == "ali3p") resolved_["sparse_tangent"] = sparseTangentName;
   resolved_["update"] = updateMode;
   resolved_["start_acceleration"] = startAcceleration;
   resolved_["acceleration_jacobian"] = accelerationJacobian;
@@ -154,6 +165,7 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   if (formulation == "ali3p") {
     Ali3pOptions ali3p;
     ali3p.linearSolver = linearSolver;
+    ali3p.sparseTangent = sparseTangent;
     ali3p.penalty = penalty;
     ali3p.startFromGivenAcceleration = startAcceleration == "given";
     stepper_ = makeAli3p(*model_, ali3p);

@@ -14,7 +14,9 @@
 /// iteration, equal to the reference to first order in δx | "position_problem": z += δz then
 /// the position problem, for large corrections such as GPS fixes), "linear_solver" ("auto" |
 /// "dense" | "sparse": the linear algebra of ALI3-P's tangent matrix and of the kinematics; auto
-/// is dense on the linkages and sparse on large models with a sparse structure), "update"
+/// is dense on the linkages and sparse on large models with a sparse structure), "sparse_tangent"
+/// ("auto" | "cholesky" | "lu": Ali3pOptions::SparseTangent, ALI3-P's tangent on the sparse
+/// path), "update"
 /// ("batch": one Cholesky of S | "sequential": one scalar reading at a time, as the vehicle
 /// observer of the seed paper), "excluded_dofs" (names of independent coordinates whose errors
 /// are not estimated, e.g. a vehicle's suspension travels that no sensor observes: they follow

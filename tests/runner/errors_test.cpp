@@ -256,10 +256,15 @@ TEST_CASE("errors: excluded_dofs that are not DOFs of the model", "[runner][erro
   refused(errorEkfWith({{"excluded_dofs", {"theta"}}}), {kErrorEkfAt, "parameters/excluded_dofs: every DOF is excluded"});
 }
 
-TEST_CASE("errors: an errorEKF penalty that is not positive, or not for ALI3-P", "[runner][errors]") {
+TEST_CASE("errors: an errorEKF penalty that is not positive, or not for ALI3-P; a sparse_tangent out of its choices, or not for ALI3-P", "[runner][errors]") {
   refused(errorEkfWith({{"penalty", -1.0}}), {kErrorEkfAt, "parameters/penalty: expected a positive number, got -1"});
   refused(errorEkfWith({{"penalty", 1e10}, {"formulation", "matrixr"}}),
           {kErrorEkfAt, "parameters/penalty: expected no penalty with \"formulation\": \"matrixr\" (the penalty α is ALI3-P's), got one"});
+  refused(errorEkfWith({{"sparse_tangent", "qr"}}),
+          {kErrorEkfAt, "parameters/sparse_tangent: expected \"auto\", \"cholesky\" or \"lu\", got \"qr\""});
+  refused(errorEkfWith({{"sparse_tangent", "lu"}, {"formulation", "matrixr"}}),
+          {kErrorEkfAt, "parameters/sparse_tangent: expected no sparse_tangent with \"formulation\": \"matrixr\" (it is ALI3-P's "
+               "tangent matrix), got one"});
 }
 
 TEST_CASE("errors: an errorEKF transition out of its choices, a refresh without a linearisation or below 1, quasi_static_dofs without excluded DOFs", "[runner][errors]") {
