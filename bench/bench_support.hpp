@@ -117,9 +117,10 @@ inline std::unique_ptr<mbobs::Sensor> makeSensor(const SensorSpec& s, const mbob
 // std_scale ("hall+gps": wheel Hall sensors at every step and GPS at 50 Hz; "imu+hall+gps": the
 // IMU at the chassis as well) and its filters' parameters. errorEKF-projected takes errorEKF's
 // with "correction": "projected" and no heading_velocity (which the projected correction does
-// not support). The truth is integrated by ALI3-P (matrix R with the trapezoidal rule does not
-// converge on this model); the bench's own model errors (gravity, initial position) stand in
-// for the experiment's truth_parameters.
+// not support) nor linearisation_refresh_steps (it linearises at every step with readings).
+// The truth is integrated by ALI3-P (matrix R with the trapezoidal rule does not converge on
+// this model); the bench's own model errors (gravity, initial position) stand in for the
+// experiment's truth_parameters.
 inline ModelSpec vehicle(const std::string& name, const std::string& sensorSet) {
   // The runner's own reader: strict, with "${experiment_dir}" resolved.
   const auto experiment = mbobs::runner::readExperimentFile(std::string(MBOBS_SOURCE_DIR) + "/configs/vehicle-parking-lot.json");
@@ -139,6 +140,7 @@ inline ModelSpec vehicle(const std::string& name, const std::string& sensorSet) 
     auto projected = spec.filterParameters["errorEKF"];
     projected["correction"] = "projected";
     projected.erase("heading_velocity");
+    projected.erase("linearisation_refresh_steps");  // the projected correction goes through R at every step
     spec.filterParameters["errorEKF-projected"] = projected;
   }
   return spec;
