@@ -55,8 +55,9 @@
 /// are evaluated, and at a step whose readings see only independent coordinates (a vehicle's
 /// wheel angles between GPS fixes) R and ∂q̇/∂z are skipped as well, unless the correction
 /// ("first_order", "projected") or a refresh of the sensitivity needs them. "acceleration_jacobian": "dynamic"
-/// adds M, K and C and their products with R at every step with acceleration readings: on their
-/// sparse patterns, O(nnz·f + n·f²), for a model with a sparse structure; dense (O(n²f)) otherwise.
+/// adds M, K and C and their products with R at every linearisation with acceleration readings:
+/// on their sparse patterns, O(nnz·f + n·f²), for a model with a sparse structure; dense
+/// (O(n²f)) otherwise. With "linearisation_refresh_steps" n all of that comes once in n steps.
 #include <memory>
 
 #include <Eigen/LU>
