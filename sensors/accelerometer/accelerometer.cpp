@@ -96,9 +96,7 @@ void Accelerometer::jacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRe
                                 2.0 * radialGain_ * omega * rotationRateGradientD(d, w, L2);
   const Eigen::Vector2d gradW = rotationRateGradientW(d, L2);  // ∂ω/∂ḋ = ∂α/∂d̈
 
-  hq.setZero();
-  hqp.setZero();
-  hqpp.setZero();
+  zeroJacobians(hq, hqp, hqpp);
   segment_.scatter(gradD, hq);
   segment_.scatter(-2.0 * radialGain_ * omega * gradW, hqp);
   segment_.scatter(normalGain_ * gradW, hqpp);

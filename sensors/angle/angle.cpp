@@ -54,9 +54,7 @@ void Angle::jacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, M
   checkJacobianShapes(name_, 1, n_, hq, hqp, hqpp);
   const Eigen::Vector2d d = segment_.difference(q);
   const double L2 = checkedSquaredLength(d, name_);
-  hq.setZero();
-  hqp.setZero();
-  hqpp.setZero();
+  zeroJacobians(hq, hqp, hqpp);
   segment_.scatter(perpendicular(d) / L2, hq);
 }
 

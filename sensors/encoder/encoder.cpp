@@ -48,9 +48,7 @@ void Encoder::jacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp,
                         MatrixRef hqp, MatrixRef hqpp) const {
   checkStateSizes(name_, n_, q, qp, qpp);
   checkJacobianShapes(name_, 1, n_, hq, hqp, hqpp);
-  hq.setZero();
-  hqp.setZero();
-  hqpp.setZero();
+  zeroJacobians(hq, hqp, hqpp);
   hq(0, index_) = 1.0;
 }
 

@@ -140,9 +140,7 @@ void Gps::jacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, Mat
                     MatrixRef hqp, MatrixRef hqpp) const {
   checkStateSizes(name_, n_, q, qp, qpp);
   checkJacobianShapes(name_, dimension_, n_, hq, hqp, hqpp);
-  hq.setZero();
-  hqp.setZero();
-  hqpp.setZero();
+  zeroJacobians(hq, hqp, hqpp);
   const Eigen::Vector3d ex = Eigen::Vector3d::UnitX(), ey = Eigen::Vector3d::UnitY();
   if (positionRow_ >= 0) {
     point_.addGradient(ex, hq, positionRow_);

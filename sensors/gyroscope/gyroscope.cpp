@@ -52,9 +52,7 @@ void Gyroscope::jacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qp
   const Eigen::Vector2d d = segment_.difference(q);
   const double L2 = checkedSquaredLength(d, name_);
   const Eigen::Vector2d w = segment_.differenceRate(qp);
-  hq.setZero();
-  hqp.setZero();
-  hqpp.setZero();
+  zeroJacobians(hq, hqp, hqpp);
   segment_.scatter(rotationRateGradientD(d, w, L2), hq);
   segment_.scatter(rotationRateGradientW(d, L2), hqp);
 }

@@ -134,9 +134,7 @@ void Imu::jacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, Mat
                     MatrixRef hqp, MatrixRef hqpp) const {
   checkStateSizes(name_, n_, q, qp, qpp);
   checkJacobianShapes(name_, dimension_, n_, hq, hqp, hqpp);
-  hq.setZero();
-  hqp.setZero();
-  hqpp.setZero();
+  zeroJacobians(hq, hqp, hqpp);
   if (hasAcceleration_) {
     const Eigen::Vector3d f = point_.position(qpp) - gravity_;
     for (const Axis a : {Axis::u, Axis::v, Axis::w}) {

@@ -118,4 +118,13 @@ void checkJacobianShapes(const std::string& who, int rows, int n, const MatrixRe
                        std::to_string(m->cols()));
 }
 
+void zeroJacobians(MatrixRef hq, MatrixRef hqp, MatrixRef hqpp) {
+  for (MatrixRef* m : {&hq, &hqp, &hqpp}) {
+    double* data = m->data();
+    const Eigen::Index stride = m->outerStride(), rows = m->rows();
+    for (Eigen::Index j = 0; j < m->cols(); ++j)
+      for (Eigen::Index i = 0; i < rows; ++i) data[j * stride + i] = 0.0;
+  }
+}
+
 }  // namespace mbobs::sensors

@@ -50,5 +50,9 @@ void checkOutputSize(const std::string& who, int rows, const VectorRef& y);
 /// Throws unless hq, hqp, hqpp are all rows × n.
 void checkJacobianShapes(const std::string& who, int rows, int n, const MatrixRef& hq,
                          const MatrixRef& hqp, const MatrixRef& hqpp);
+/// Sets the three Jacobian blocks to zero. (A sensor's rows are a few rows of the set's
+/// column-major matrices, strided by the channel count: Eigen's setZero on them fills column by
+/// column, several times the cost of these loops on a vehicle's 47 coordinates.)
+void zeroJacobians(MatrixRef hq, MatrixRef hqp, MatrixRef hqpp);
 
 }  // namespace mbobs::sensors

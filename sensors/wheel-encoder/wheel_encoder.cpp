@@ -60,9 +60,7 @@ void WheelEncoder::jacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef
                              MatrixRef hq, MatrixRef hqp, MatrixRef hqpp) const {
   checkStateSizes(name_, n_, q, qp, qpp);
   checkJacobianShapes(name_, 1, n_, hq, hqp, hqpp);
-  hq.setZero();
-  hqp.setZero();
-  hqpp.setZero();
+  zeroJacobians(hq, hqp, hqpp);
   hq(0, index_) = 1.0;
 }
 
