@@ -29,19 +29,33 @@ KinematicDerivatives::KinematicDerivatives(const Model& model, PositionSolverOpt
 }
 
 namespace {
-// out(r, :) += Σ over the pattern entries (r, c) of values[k]·B(c, :) (out m×f, B n×f): a
+// out(r, :) += v·B(c, :) by plain loops: a row of a column-major block through Eigen costs
+// several times its f multiply-adds when f is small, as on the linkages.
+inline void addScaledRow(double v, const Eigen::MatrixXd& B, Eigen::Index c, MatrixRef out, Eigen::Index r) {
+  const Eigen::Index f = B.cols(), bStride = B.outerStride(), outStride = out.outerStride();
+  const double* source = B.data() + c;
+  double* target = out.data() + r;
+  for (Eigen::Index j = 0; j < f; ++j) target[j * outStride] += v * source[j * bStride];
+}
+
+// out(r, :) += Σ over the pattern entries (r, c) of scale·values[k]·B(c, :) (out m×f, B n×f): a
 // product with a matrix that lives on the Jacobian's pattern, nnz·f multiply-adds.
 void addPatternProduct(const SparsityPattern& pattern, const Eigen::VectorXd& values, double scale,
                        const Eigen::MatrixXd& B, Eigen::MatrixXd& out) {
-  const Eigen::Index f = B.cols(), bStride = B.outerStride(), outStride = out.outerStride();
-  const double* source = B.data();
-  double* target = out.data();
   for (std::size_t k = 0; k < pattern.size(); ++k) {
     const double v = scale * values[static_cast<Eigen::Index>(k)];
-    if (v == 0.0) continue;
-    const Eigen::Index r = pattern.row[k], c = pattern.col[k];
-    for (Eigen::Index j = 0; j < f; ++j) target[r + j * outStride] += v * source[c + j * bStride];
+    if (v != 0.0) addScaledRow(v, B, pattern.col[k], out, pattern.row[k]);
   }
+}
+
+// out += h·B over the nonzero entries of h only: a sensor's row touches the few coordinates of
+// the bodies it is attached to, so this costs nnz(h)·f multiply-adds instead of rows·n·f.
+void addSparseProduct(ConstMatrixRef h, const Eigen::MatrixXd& B, MatrixRef out) {
+  for (Eigen::Index k = 0; k < h.cols(); ++k)
+    for (Eigen::Index r = 0; r < h.rows(); ++r) {
+      const double v = h(r, k);
+      if (v != 0.0) addScaledRow(v, B, k, out, r);
+    }
 }
 }  // namespace
 
@@ -94,7 +108,7 @@ void KinematicDerivatives::computeVelocityLevel(ConstVectorRef q, ConstVectorRef
   kinematics_.setTime(t);
   kinematics_.setConfiguration(q);
   const auto& R = kinematics_.R();
-  // ∂q̇/∂z = −S Φ̇q R, as in compute()
+  // ∂q̇/∂z = −S Φ̇q R (compute() starts from here)
   if (sparse_) {
     sparse_->jacobianDot(q, qp, dotValues_);
     work_mf_.setZero();
@@ -112,26 +126,6 @@ void KinematicDerivatives::rColumnJacobian(int i, MatrixRef out) {
   kinematics_.applySToColumns(work_mn_, out);
   out = -out;
 }
-
-namespace {
-// out += h·B over the nonzero entries of h only: a sensor's row touches the few coordinates of
-// the bodies it is attached to, so this costs nnz(h)·f multiply-adds instead of rows·n·f.
-// (Plain loops: a row of a column-major block through Eigen costs several times its f
-// multiply-adds when f is small, as on the linkages.)
-void addSparseProduct(ConstMatrixRef h, const Eigen::MatrixXd& B, MatrixRef out) {
-  const Eigen::Index f = B.cols();
-  const Eigen::Index bStride = B.outerStride();
-  const Eigen::Index outStride = out.outerStride();
-  double* target = out.data();
-  const double* source = B.data();
-  for (Eigen::Index k = 0; k < h.cols(); ++k)
-    for (Eigen::Index r = 0; r < h.rows(); ++r) {
-      const double v = h(r, k);
-      if (v == 0.0) continue;
-      for (Eigen::Index j = 0; j < f; ++j) target[r + j * outStride] += v * source[k + j * bStride];
-    }
-}
-}  // namespace
 
 void KinematicDerivatives::independentJacobians(ConstMatrixRef hq, ConstMatrixRef hqp,
                                                 ConstMatrixRef hqpp, MatrixRef hz, MatrixRef hzp,

@@ -5,8 +5,8 @@
 /// nothing.
 ///
 /// Why not Eigen's PartialPivLU alone: at the sizes of the linkages (n ≈ 4–10) its dynamic-size
-/// kernels spend most of their time dispatching (one 5×5 factorization about 1,100
-/// instructions, one solve about 900, measured with callgrind on the four-bar), several times
+/// kernels spend most of their time dispatching (one 5×5 factorization with its pivot check
+/// 1,995 instructions, one solve 669, against 571 and 212 here; callgrind), several times
 /// the arithmetic. Up to kSmallSize this class runs the plain right-looking algorithm on
 /// contiguous columns (the same pivots: the first entry of largest magnitude in the column);
 /// above it, where blocking pays, it delegates to Eigen.

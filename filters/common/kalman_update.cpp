@@ -70,11 +70,7 @@ int KalmanUpdate::apply(Eigen::MatrixXd& P, const Eigen::MatrixXd& H,
       ++health.notPositiveDefinite;
       return 0;
     }
-    symmetrize(P);
-    applied_ = 1;
-    nis_ = nu_[0] * nu_[0] / s;
-    ++health.updates;
-    return 1;
+    return accept(P, 1, nu_[0] * nu_[0] / s, health);
   }
   auto Hk = H_.topRows(k);
   auto HP = HP_.topRows(k);
@@ -98,11 +94,7 @@ int KalmanUpdate::apply(Eigen::MatrixXd& P, const Eigen::MatrixXd& H,
   llt.solveInPlace(Kt);
   dx.noalias() = Kt.transpose() * nu_.head(k);
   P.noalias() -= Kt.transpose() * HP;
-  symmetrize(P);
-  applied_ = k;
-  nis_ = nis;
-  ++health.updates;
-  return k;
+  return accept(P, k, nis, health);
 }
 
 int KalmanUpdate::applySequential(Eigen::MatrixXd& P, const Eigen::MatrixXd& H,
@@ -138,11 +130,15 @@ int KalmanUpdate::applySequential(Eigen::MatrixXd& P, const Eigen::MatrixXd& H,
     ++k;
   }
   if (k == 0) return 0;
+  return accept(P, k, nis, health);
+}
+
+int KalmanUpdate::accept(Eigen::MatrixXd& P, int applied, double nis, FilterHealth& health) {
   symmetrize(P);
-  applied_ = k;
+  applied_ = applied;
   nis_ = nis;
   ++health.updates;
-  return k;
+  return applied;
 }
 
 KalmanUpdate::ScalarOutcome KalmanUpdate::scalarUpdate(

@@ -50,6 +50,8 @@ private:
   // `s`); if s > 0 and the reading passes `gate` (0: none), δx += P hᵀ r / s and
   // P ← P − P hᵀ h P / s, else nothing changes.
   enum class ScalarOutcome { applied, notPositive, gated };
+  // After `applied` ≥ 1 readings: P symmetrized, the NIS and the count kept, the update counted.
+  int accept(Eigen::MatrixXd& P, int applied, double nis, FilterHealth& health);
   ScalarOutcome scalarUpdate(Eigen::MatrixXd& P, const Eigen::Ref<const Eigen::RowVectorXd, 0, Eigen::InnerStride<>>& h,
                              double residual, double variance, double gate, Eigen::VectorXd& dx, double& s);
 
