@@ -38,6 +38,15 @@ inline void addScaledRow(double v, const Eigen::MatrixXd& B, Eigen::Index c, Mat
   for (Eigen::Index j = 0; j < f; ++j) target[j * outStride] += v * source[j * bStride];
 }
 
+// out = 0 (a block of a larger matrix, few rows × f): row by row along the strided rows, as
+// column by column the compiler makes each column's few entries a call to memset.
+inline void setZeroByRows(MatrixRef out) {
+  const Eigen::Index cols = out.cols(), stride = out.outerStride();
+  double* data = out.data();
+  for (Eigen::Index i = 0; i < out.rows(); ++i)
+    for (Eigen::Index j = 0; j < cols; ++j) data[j * stride + i] = 0.0;
+}
+
 // out(r, :) += Σ over the pattern entries (r, c) of scale·values[k]·B(c, :) (out m×f, B n×f): a
 // product with a matrix that lives on the Jacobian's pattern, nnz·f multiply-adds.
 void addPatternProduct(const SparsityPattern& pattern, const Eigen::VectorXd& values, double scale,
@@ -48,15 +57,6 @@ void addPatternProduct(const SparsityPattern& pattern, const Eigen::VectorXd& va
   }
 }
 
-// out += h·B over the nonzero entries of h only: a sensor's row touches the few coordinates of
-// the bodies it is attached to, so this costs nnz(h)·f multiply-adds instead of rows·n·f.
-void addSparseProduct(ConstMatrixRef h, const Eigen::MatrixXd& B, MatrixRef out) {
-  for (Eigen::Index k = 0; k < h.cols(); ++k)
-    for (Eigen::Index r = 0; r < h.rows(); ++r) {
-      const double v = h(r, k);
-      if (v != 0.0) addScaledRow(v, B, k, out, r);
-    }
-}
 }  // namespace
 
 KinematicDerivatives::~KinematicDerivatives() = default;
@@ -115,7 +115,19 @@ void KinematicDerivatives::computeVelocityLevel(ConstVectorRef q, ConstVectorRef
     addPatternProduct(sparse_->jacobianPattern(), dotValues_, 1.0, R, work_mf_);
   } else {
     model_.constraintJacobianDot(q, qp, phiqDot_);
-    work_mf_.noalias() = phiqDot_.lazyProduct(R);  // small: the dense path serves the linkages
+    // Φ̇q R by plain loops: the dense path serves the linkages (m ≤ 16, f ≤ 2), where Eigen's
+    // product of dynamic matrices costs more in dispatch than in arithmetic.
+    const Eigen::Index m = phiqDot_.rows(), n = phiqDot_.cols();
+    for (Eigen::Index j = 0; j < R.cols(); ++j) {
+      double* target = work_mf_.data() + j * m;
+      for (Eigen::Index i = 0; i < m; ++i) target[i] = 0.0;
+      for (Eigen::Index k = 0; k < n; ++k) {
+        const double rkj = R(k, j);
+        if (rkj == 0.0) continue;
+        const double* column = phiqDot_.data() + k * m;
+        for (Eigen::Index i = 0; i < m; ++i) target[i] += column[i] * rkj;
+      }
+    }
   }
   kinematics_.applySToColumns(work_mf_, dqpDz_);
   dqpDz_ = -dqpDz_;
@@ -131,15 +143,28 @@ void KinematicDerivatives::independentJacobians(ConstMatrixRef hq, ConstMatrixRe
                                                 ConstMatrixRef hqpp, MatrixRef hz, MatrixRef hzp,
                                                 MatrixRef hzpp) const {
   const auto& R = kinematics_.R();
-  hz.setZero();
-  addSparseProduct(hq, R, hz);
-  addSparseProduct(hqp, dqpDz_, hz);
-  if (!velocityLevelOnly_) addSparseProduct(hqpp, dqppDz_, hz);
-  hzp.setZero();
-  addSparseProduct(hqp, R, hzp);
-  if (!velocityLevelOnly_) addSparseProduct(hqpp, dqppDzp_, hzp);
-  hzpp.setZero();
-  addSparseProduct(hqpp, R, hzpp);
+  setZeroByRows(hz);
+  setZeroByRows(hzp);
+  setZeroByRows(hzpp);
+  // One pass over the sensors' entries: each nonzero of hq, hq̇, hq̈ adds its rows of R and of the
+  // derivatives to the few rows of the result it belongs to.
+  const bool accelerationLevel = !velocityLevelOnly_;
+  for (Eigen::Index k = 0; k < hq.cols(); ++k)
+    for (Eigen::Index r = 0; r < hq.rows(); ++r) {
+      const double byPosition = hq(r, k), byVelocity = hqp(r, k), byAcceleration = hqpp(r, k);
+      if (byPosition != 0.0) addScaledRow(byPosition, R, k, hz, r);
+      if (byVelocity != 0.0) {
+        addScaledRow(byVelocity, dqpDz_, k, hz, r);
+        addScaledRow(byVelocity, R, k, hzp, r);
+      }
+      if (byAcceleration != 0.0) {
+        if (accelerationLevel) {
+          addScaledRow(byAcceleration, dqppDz_, k, hz, r);
+          addScaledRow(byAcceleration, dqppDzp_, k, hzp, r);
+        }
+        addScaledRow(byAcceleration, R, k, hzpp, r);
+      }
+    }
 }
 
 }  // namespace mbobs

@@ -169,12 +169,17 @@ void Kinematics::setConfiguration(ConstVectorRef q) {
   factorize();
   const auto& dep = model_.dependentIndices();
   const auto& ind = model_.independentIndices();
+  const Eigen::Index m = phiIndependent_.rows(), n = R_.rows();
   for (int i = 0; i < model_.dofCount(); ++i) {
-    rhs_ = -phiIndependent_.col(i);
+    // Entry by entry: R's columns are short on the linkages (5 to 16), where column
+    // assignments cost more in dispatch than in copying.
+    const double* independentColumn = phiIndependent_.data() + i * m;
+    for (Eigen::Index r = 0; r < m; ++r) rhs_[r] = -independentColumn[r];
     solveDependent(rhs_, delta_);
-    R_.col(i).setZero();
-    scatter(delta_, dep, R_.col(i));
-    R_(ind[static_cast<std::size_t>(i)], i) = 1.0;
+    double* column = R_.data() + i * n;
+    for (std::size_t k = 0; k < dep.size(); ++k) column[dep[k]] = delta_[static_cast<Eigen::Index>(k)];
+    for (const int k : ind) column[k] = 0.0;
+    column[ind[static_cast<std::size_t>(i)]] = 1.0;
   }
 }
 
@@ -221,6 +226,17 @@ PositionSolveReport Kinematics::projectPosition(VectorRef q, double tolerance, i
   return newtonPosition(q, tolerance, maxIterations, false);
 }
 
+double Kinematics::projectPositionOnce(VectorRef q, double tolerance) {
+  model_.constraints(q, phi_);
+  phi_ -= b_;
+  const double residualNorm = phi_.norm();
+  if (residualNorm <= tolerance) return residualNorm;
+  rhs_ = -phi_;
+  solveDependent(rhs_, delta_);
+  scatterAdd(delta_, model_.dependentIndices(), q);
+  return residualNorm;
+}
+
 void Kinematics::solveVelocity(ConstVectorRef zp, VectorRef qp) {
   rhs_.noalias() = -phiIndependent_.lazyProduct(zp);
   rhs_ += bDot_;
@@ -257,12 +273,17 @@ void Kinematics::applySTranspose(ConstVectorRef w, VectorRef out) {
 }
 
 void Kinematics::applySToColumns(ConstMatrixRef c, MatrixRef out) {
+  // Entry by entry: the columns are short on the linkages, where column assignments cost more
+  // in dispatch than in copying.
+  const auto& dep = model_.dependentIndices();
+  const Eigen::Index m = c.rows();
   for (Eigen::Index j = 0; j < c.cols(); ++j) {
-    rhs_ = c.col(j);
+    const double* source = c.data() + j * c.outerStride();
+    for (Eigen::Index r = 0; r < m; ++r) rhs_[r] = source[r];
     solveDependent(rhs_, delta_);
-    auto column = out.col(j);
-    scatter(delta_, model_.dependentIndices(), column);
-    fill(model_.independentIndices(), 0.0, column);
+    double* column = out.data() + j * out.outerStride();
+    for (std::size_t k = 0; k < dep.size(); ++k) column[dep[k]] = delta_[static_cast<Eigen::Index>(k)];
+    for (const int k : model_.independentIndices()) column[k] = 0.0;
   }
 }
 

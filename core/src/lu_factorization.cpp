@@ -137,8 +137,11 @@ void LuFactorization::solve(ConstVectorRef b, VectorRef x) const {
     x.noalias() = large_.solve(b);
     return;
   }
-  x = b;
-  dispatch(n_, [&]<int N>() { solveKernel<N>(lu_.data(), interchange_.data(), n_, x.data()); });
+  double* v = x.data();
+  const double* source = b.data();
+  if (v != source)
+    for (int i = 0; i < n_; ++i) v[i] = source[i];  // (x = b through Eigen costs more than n copies)
+  dispatch(n_, [&]<int N>() { solveKernel<N>(lu_.data(), interchange_.data(), n_, v); });
 }
 
 void LuFactorization::solveTransposedInPlace(VectorRef x) const {

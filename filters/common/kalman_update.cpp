@@ -8,6 +8,12 @@
 #include "mbobs/error.hpp"
 
 namespace mbobs::filters {
+namespace {
+// Up to this size the test of isPositiveDefinite runs as plain loops: the states of the
+// linkages and the vehicle (2 to 28), where LLT's blocked kernels cost more in dispatch than
+// in arithmetic.
+constexpr Eigen::Index kPlainCholeskyLimit = 32;
+}  // namespace
 
 KalmanUpdate::KalmanUpdate(int stateSize, int channels)
     : H_(channels, stateSize), S_(channels, channels), HP_(channels, stateSize),
@@ -45,6 +51,7 @@ int KalmanUpdate::apply(Eigen::MatrixXd& P, const Eigen::MatrixXd& H,
   if (sequential_) return applySequential(P, H, innovation, variance, available, dx, health);
   dx.setZero();
   int k = 0;
+  Eigen::Index first = -1;  // the first channel used; its row is copied once a second one comes
   for (Eigen::Index c = 0; c < innovation.size(); ++c) {
     if (!available[c]) continue;
     if (!std::isfinite(innovation[c])) {
@@ -55,7 +62,9 @@ int KalmanUpdate::apply(Eigen::MatrixXd& P, const Eigen::MatrixXd& H,
       ++health.gated;
       continue;
     }
-    H_.row(k) = H.row(c);
+    if (k == 0) first = c;
+    if (k == 1) H_.row(0) = H.row(first);
+    if (k >= 1) H_.row(k) = H.row(c);
     nu_[k] = innovation[c];
     rn_[k] = variance[c];
     ++k;
@@ -66,7 +75,7 @@ int KalmanUpdate::apply(Eigen::MatrixXd& P, const Eigen::MatrixXd& H,
     // One reading: S is a scalar and the batch formulas are the sequential one (the general
     // path's Cholesky and products of a 1-row matrix cost several times the arithmetic).
     double s = 0.0;
-    if (scalarUpdate(P, H_.row(0), nu_[0], rn_[0], 0.0, dx, s) != ScalarOutcome::applied) {
+    if (scalarUpdate(P, H, first, nu_[0], rn_[0], 0.0, dx, s) != ScalarOutcome::applied) {
       ++health.notPositiveDefinite;
       return 0;
     }
@@ -116,7 +125,7 @@ int KalmanUpdate::applySequential(Eigen::MatrixXd& P, const Eigen::MatrixXd& H,
     const double residual = innovation[c] - H.row(c).dot(dx);
     const double gate = gates_.size() != 0 && gates_[c] > 0.0 ? gates_[c] : 0.0;
     double s = 0.0;
-    const auto outcome = scalarUpdate(P, H.row(c), residual, variance[c], gate, dx, s);
+    const auto outcome = scalarUpdate(P, H, c, residual, variance[c], gate, dx, s);
     if (outcome == ScalarOutcome::notPositive) {
       ++health.notPositiveDefinite;
       continue;
@@ -141,24 +150,25 @@ int KalmanUpdate::accept(Eigen::MatrixXd& P, int applied, double nis, FilterHeal
   return applied;
 }
 
-KalmanUpdate::ScalarOutcome KalmanUpdate::scalarUpdate(
-    Eigen::MatrixXd& P, const Eigen::Ref<const Eigen::RowVectorXd, 0, Eigen::InnerStride<>>& h, double residual,
-    double variance, double gate, Eigen::VectorXd& dx, double& s) {
+KalmanUpdate::ScalarOutcome KalmanUpdate::scalarUpdate(Eigen::MatrixXd& P, const Eigen::MatrixXd& H,
+                                                       Eigen::Index channel, double residual, double variance,
+                                                       double gate, Eigen::VectorXd& dx, double& s) {
   // Coefficient-based products: the states are few (2 on a four-bar, 14 on the vehicle), where
   // Eigen's blocked matrix–vector kernels cost more in dispatch than in arithmetic.
   // (Column by column, so that the inner loops run over contiguous entries of P.)
-  const Eigen::Index n = P.rows();
+  const Eigen::Index n = P.rows(), hStride = H.rows();
+  const double* h = H.data() + channel;  // row `channel`: entry j at h[j * hStride]
   double* p = P.data();
   double* ph = ph_.data();
   for (Eigen::Index i = 0; i < n; ++i) ph[i] = 0.0;
   for (Eigen::Index j = 0; j < n; ++j) {
-    const double hj = h[j];
+    const double hj = h[j * hStride];
     if (hj == 0.0) continue;  // a reading sees few of the states
     const double* column = p + j * n;
     for (Eigen::Index i = 0; i < n; ++i) ph[i] += column[i] * hj;
   }
   s = variance;
-  for (Eigen::Index i = 0; i < n; ++i) s += h[i] * ph[i];
+  for (Eigen::Index i = 0; i < n; ++i) s += h[i * hStride] * ph[i];
   if (!(s > 0.0) || !std::isfinite(s)) return ScalarOutcome::notPositive;
   if (gate > 0.0 && !(residual * residual <= gate * s)) return ScalarOutcome::gated;
   // k = P hᵀ / s;  δx += k r;  P ← P − k (P hᵀ)ᵀ.
@@ -179,9 +189,33 @@ void symmetrize(Eigen::MatrixXd& P) {
 }
 
 bool isPositiveDefinite(const Eigen::MatrixXd& P, Eigen::MatrixXd& scratch) {
-  scratch = P;
-  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(scratch);
-  return llt.info() == Eigen::Success;
+  const Eigen::Index n = P.rows();
+  if (scratch.rows() != n || scratch.cols() != n) scratch.resize(n, n);
+  if (n > kPlainCholeskyLimit) {
+    // LLT's pivot test (x ≤ 0) lets a NaN through: test the lower triangle first.
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (!P.col(j).tail(n - j).allFinite()) return false;
+    scratch = P;
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(scratch);
+    return llt.info() == Eigen::Success;
+  }
+  // Unblocked Cholesky on the lower triangle (what LLT reads), column by column. A NaN or Inf
+  // anywhere in it reaches a later pivot as NaN or ±Inf, which the pivot test refuses.
+  const double* a = P.data();
+  double* l = scratch.data();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double pivot = a[j * n + j];
+    for (Eigen::Index k = 0; k < j; ++k) pivot -= l[k * n + j] * l[k * n + j];
+    if (!(pivot > 0.0 && pivot < std::numeric_limits<double>::infinity())) return false;
+    const double diagonal = std::sqrt(pivot);
+    l[j * n + j] = diagonal;
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      double value = a[j * n + i];
+      for (Eigen::Index k = 0; k < j; ++k) value -= l[k * n + i] * l[k * n + j];
+      l[j * n + i] = value / diagonal;
+    }
+  }
+  return true;
 }
 
 }  // namespace mbobs::filters

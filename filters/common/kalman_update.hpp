@@ -46,13 +46,13 @@ private:
                       FilterHealth& health);
   bool gated(const Eigen::MatrixXd& P, const Eigen::MatrixXd& H, Eigen::Index channel,
              double innovation, double variance);
-  // One scalar reading with row h, residual r and variance σ²: s = h P hᵀ + σ² (written to
+  // One scalar reading with row h = H.row(channel), residual r and variance σ²: s = h P hᵀ + σ² (written to
   // `s`); if s > 0 and the reading passes `gate` (0: none), δx += P hᵀ r / s and
   // P ← P − P hᵀ h P / s, else nothing changes.
   enum class ScalarOutcome { applied, notPositive, gated };
   // After `applied` ≥ 1 readings: P symmetrized, the NIS and the count kept, the update counted.
   int accept(Eigen::MatrixXd& P, int applied, double nis, FilterHealth& health);
-  ScalarOutcome scalarUpdate(Eigen::MatrixXd& P, const Eigen::Ref<const Eigen::RowVectorXd, 0, Eigen::InnerStride<>>& h,
+  ScalarOutcome scalarUpdate(Eigen::MatrixXd& P, const Eigen::MatrixXd& H, Eigen::Index channel,
                              double residual, double variance, double gate, Eigen::VectorXd& dx, double& s);
 
   Eigen::MatrixXd H_, S_, HP_, Kt_;

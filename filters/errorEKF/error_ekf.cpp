@@ -252,7 +252,6 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
   dx_.resize(2 * e);
   dxFull_ = Eigen::VectorXd::Zero(2 * f);
   zp_.resize(f);
-  dq_.resize(n);
   health_ = {};
 }
 
@@ -347,7 +346,17 @@ namespace {
 // long chains, whose Φd changes most with δz) and did not reduce the next ALI3-P step's Newton
 // iterations further in the benchmarks (bench/bench_steps.cpp), so one it is.
 constexpr double kProjectionTolerance = 1e-13;  // ‖Φ‖₂ below which the step is skipped (m²)
-constexpr int kProjectionIterations = 1;
+// out += A·x (A n×f, x f entries) by plain loops: f is small, and Eigen's product of a dynamic
+// matrix costs more in dispatch than the n·f multiply-adds on the linkages.
+void addProduct(const Eigen::MatrixXd& A, const double* x, Eigen::VectorXd& out) {
+  const Eigen::Index n = A.rows();
+  const double* column = A.data();
+  double* target = out.data();
+  for (Eigen::Index k = 0; k < A.cols(); ++k, column += n) {
+    const double xk = x[k];
+    for (Eigen::Index i = 0; i < n; ++i) target[i] += column[i] * xk;
+  }
+}
 using PhaseClock = std::chrono::steady_clock;
 // Adds the time since `mark` to `total` (seconds) and moves `mark` to now.
 void lap(PhaseClock::time_point& mark, double& total) {
@@ -377,15 +386,22 @@ void ErrorEkf::step(const Measurement& measurement) {
     P_.noalias() = scratch_ * F_.transpose();
     P_ += Qd_;
   } else {
-    const int e = static_cast<int>(estimated_.size());
-    auto A = P_.topLeftCorner(e, e);
-    auto B = P_.topRightCorner(e, e);
-    auto C = P_.bottomLeftCorner(e, e);
-    const auto D = P_.bottomRightCorner(e, e);
-    A = (A + dt_ * C) + dt_ * (B + dt_ * D);
-    B += dt_ * D;
-    C += dt_ * D;
-    P_ += Qd_;
+    // Plain loops over the four blocks: e is 1 or 2 on the linkages, where block expressions
+    // cost more in dispatch than in arithmetic.
+    const Eigen::Index e = static_cast<Eigen::Index>(estimated_.size()), size = 2 * e;
+    double* p = P_.data();
+    const double* qd = Qd_.data();
+    for (Eigen::Index j = 0; j < e; ++j)
+      for (Eigen::Index i = 0; i < e; ++i) {
+        double& A = p[j * size + i];
+        double& B = p[(e + j) * size + i];
+        double& C = p[j * size + e + i];
+        const double D = p[(e + j) * size + e + i];
+        A = (A + dt_ * C) + dt_ * (B + dt_ * D);
+        B += dt_ * D;
+        C += dt_ * D;
+      }
+    for (Eigen::Index k = 0; k < size * size; ++k) p[k] += qd[k];
   }
   if (heading_.active()) heading_.predict(P_, state_, ind, dt_);
   // 3. Update with the readings at this instant, linearised at the predicted state; only the
@@ -494,14 +510,13 @@ void ErrorEkf::step(const Measurement& measurement) {
       // coordinates with Φd(q_MB), O(δz) away from Φd(q), leaves O(δz³), so the next ALI3-P
       // step starts (nearly) on the manifold as the bare simulation does: its first iteration
       // no longer has to restore the constraints. Two constraint evaluations and one solve.
-      dq_.noalias() = derivatives_->R().lazyProduct(dxFull_.head(f));
-      state_.q += dq_;
+      addProduct(derivatives_->R(), dxFull_.data(), state_.q);
       // (Not converged to the tolerance in one step is the normal case, not a health event.)
-      derivatives_->kinematics().projectPosition(state_.q, kProjectionTolerance, kProjectionIterations);
+      derivatives_->kinematics().projectPositionOnce(state_.q, kProjectionTolerance);
       // The velocity problem at the corrected q to first order: q̇(q_MB + R δz, ż + δż) =
       // q̇_MB + R δż + ∂q̇/∂z δz + O(δx²); the independent entries are ż + δż exactly.
-      state_.qp.noalias() += derivatives_->R().lazyProduct(dxFull_.tail(f));
-      state_.qp.noalias() += derivatives_->velocityByPosition().lazyProduct(dxFull_.head(f));
+      addProduct(derivatives_->R(), dxFull_.data() + f, state_.qp);
+      addProduct(derivatives_->velocityByPosition(), dxFull_.data(), state_.qp);
     }
     if (timing) {
       lap(mark, phases_.correction);
@@ -519,8 +534,7 @@ void ErrorEkf::step(const Measurement& measurement) {
     if (!position.converged) ++health_.nonConvergedIterations;
   } else {
     if (measurement.any()) {
-      dq_.noalias() = derivatives_->R().lazyProduct(dxFull_.head(f));
-      state_.q += dq_;
+      addProduct(derivatives_->R(), dxFull_.data(), state_.q);
     }
     kinematics_->factorizeAt(state_.q);  // R at the corrected q is not needed
   }

@@ -155,7 +155,7 @@ private:
   std::unique_ptr<Kinematics> kinematics_;
   std::unique_ptr<KalmanUpdate> update_;
   Eigen::MatrixXd P_, Qd_, Hfull_, H_, hzpp_, hq_, hqp_, hqpp_, scratch_;
-  Eigen::VectorXd variance_, predicted_, innovation_, dx_, dxFull_, zp_, dq_;
+  Eigen::VectorXd variance_, predicted_, innovation_, dx_, dxFull_, zp_;
   FilterHealth health_;
 };
 

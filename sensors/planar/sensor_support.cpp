@@ -119,11 +119,13 @@ void checkJacobianShapes(const std::string& who, int rows, int n, const MatrixRe
 }
 
 void zeroJacobians(MatrixRef hq, MatrixRef hqp, MatrixRef hqpp) {
+  // Row by row along the strided rows: a sensor has 1 to 3 of them, and column by column the
+  // compiler makes each column's few entries a call to memset.
   for (MatrixRef* m : {&hq, &hqp, &hqpp}) {
     double* data = m->data();
-    const Eigen::Index stride = m->outerStride(), rows = m->rows();
-    for (Eigen::Index j = 0; j < m->cols(); ++j)
-      for (Eigen::Index i = 0; i < rows; ++i) data[j * stride + i] = 0.0;
+    const Eigen::Index stride = m->outerStride(), cols = m->cols();
+    for (Eigen::Index i = 0; i < m->rows(); ++i)
+      for (Eigen::Index j = 0; j < cols; ++j) data[j * stride + i] = 0.0;
   }
 }
 

@@ -35,11 +35,13 @@ inline void fill(const std::vector<int>& indices, double value, Dst&& dst) {
   for (int index : indices) dst[index] = value;
 }
 
-/// dst.col(i) = src.col(indices[i])
+/// dst.col(i) = src.col(indices[i]), entry by entry: the columns are short (a linkage's 4 to 16
+/// constraints), where a column assignment costs more in dispatch than in copying.
 template <class Src, class Dst>
 inline void gatherColumns(const Src& src, const std::vector<int>& indices, Dst&& dst) {
+  const Eigen::Index rows = src.rows();
   for (std::size_t i = 0; i < indices.size(); ++i)
-    dst.col(static_cast<Eigen::Index>(i)) = src.col(indices[i]);
+    for (Eigen::Index r = 0; r < rows; ++r) dst(r, static_cast<Eigen::Index>(i)) = src(r, indices[i]);
 }
 
 }  // namespace mbobs

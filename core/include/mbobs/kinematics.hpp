@@ -73,6 +73,10 @@ public:
   /// filter's correction q + R δz with Φd at q, one step leaves O(|δz|³). The workspace stays at
   /// the configuration it had. Does not throw on non-convergence: the report says so.
   PositionSolveReport projectPosition(VectorRef q, double tolerance, int maxIterations);
+  /// One step of projectPosition, taken unless ‖Φ(q) − b‖₂ ≤ tolerance already; returns that
+  /// norm before the step. The residual after it is not evaluated: a caller that takes one step
+  /// by design (a filter's correction) would pay a constraint evaluation for a number it drops.
+  double projectPositionOnce(VectorRef q, double tolerance);
 
   /// q̇ with the given independent velocities ż (f) at the current configuration.
   void solveVelocity(ConstVectorRef zp, VectorRef qp);
