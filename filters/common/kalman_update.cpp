@@ -13,6 +13,9 @@ namespace {
 // linkages and the vehicle (2 to 28), where LLT's blocked kernels cost more in dispatch than
 // in arithmetic.
 constexpr Eigen::Index kPlainCholeskyLimit = 32;
+// Batch updates of up to this many readings on such states run as plain loops too (the
+// five-bar's two gyroscopes, the vehicle's four Hall sensors and GPS).
+constexpr int kPlainBatchReadings = 8;
 }  // namespace
 
 KalmanUpdate::KalmanUpdate(int stateSize, int channels)
@@ -81,6 +84,7 @@ int KalmanUpdate::apply(Eigen::MatrixXd& P, const Eigen::MatrixXd& H,
     }
     return accept(P, 1, nu_[0] * nu_[0] / s, health);
   }
+  if (k <= kPlainBatchReadings && P.rows() <= kPlainCholeskyLimit) return plainBatch(P, k, dx, health);  // k ≥ 2 here
   auto Hk = H_.topRows(k);
   auto HP = HP_.topRows(k);
   HP.noalias() = Hk * P;
@@ -103,6 +107,118 @@ int KalmanUpdate::apply(Eigen::MatrixXd& P, const Eigen::MatrixXd& H,
   llt.solveInPlace(Kt);
   dx.noalias() = Kt.transpose() * nu_.head(k);
   P.noalias() -= Kt.transpose() * HP;
+  return accept(P, k, nis, health);
+}
+
+namespace {
+// The batch formulas on K readings (compile-time, so that the loops over readings unroll: with
+// a run-time count of 2 they spend more in vector prologues than in arithmetic), column-major
+// storage with leading dimension ld: h (K×n rows of H), p (n×n), and the outputs hp = H P,
+// kt = S⁻¹ H P (K×n each), s = L (K×K, S = L Lᵀ). Returns false if S is not positive definite.
+template <int K>
+bool plainBatchKernel(Eigen::Index n, Eigen::Index ld, const double* h, const double* rn, const double* nu,
+                      double* p, double* hp, double* kt, double* s, double* dx, double& nis) {
+  // HP = H P.
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double target[K] = {};
+    const double* column = p + j * n;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double pij = column[i];
+      const double* hColumn = h + i * ld;
+      for (int a = 0; a < K; ++a) target[a] += hColumn[a] * pij;
+    }
+    for (int a = 0; a < K; ++a) hp[j * ld + a] = target[a];
+  }
+  // S = HP Hᵀ + Rn, then L Lᵀ = S in place (lower triangle).
+  double S[K][K] = {};  // S[b][a]: column b, row a ≥ b
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double* hpColumn = hp + j * ld;
+    const double* hColumn = h + j * ld;
+    for (int b = 0; b < K; ++b)
+      for (int a = b; a < K; ++a) S[b][a] += hpColumn[a] * hColumn[b];
+  }
+  for (int a = 0; a < K; ++a) S[a][a] += rn[a];
+  for (int j = 0; j < K; ++j) {
+    double pivot = S[j][j];
+    for (int c = 0; c < j; ++c) pivot -= S[c][j] * S[c][j];
+    if (!(pivot > 0.0 && pivot < std::numeric_limits<double>::infinity())) return false;
+    S[j][j] = std::sqrt(pivot);
+    for (int i = j + 1; i < K; ++i) {
+      double value = S[j][i];
+      for (int c = 0; c < j; ++c) value -= S[c][i] * S[c][j];
+      S[j][i] = value / S[j][j];
+    }
+  }
+  for (int b = 0; b < K; ++b)
+    for (int a = b; a < K; ++a) s[b * ld + a] = S[b][a];
+  // νᵀ S⁻¹ ν = |L⁻¹ ν|².
+  nis = 0.0;
+  {
+    double w[K];
+    for (int a = 0; a < K; ++a) {
+      double value = nu[a];
+      for (int c = 0; c < a; ++c) value -= S[c][a] * w[c];
+      w[a] = value / S[a][a];
+      nis += w[a] * w[a];
+    }
+  }
+  // Kᵀ = S⁻¹ HP column by column (L, then Lᵀ), δx = K ν.
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double x[K];
+    for (int a = 0; a < K; ++a) {
+      double value = hp[j * ld + a];
+      for (int c = 0; c < a; ++c) value -= S[c][a] * x[c];
+      x[a] = value / S[a][a];
+    }
+    for (int a = K - 1; a >= 0; --a) {
+      double value = x[a];
+      for (int c = a + 1; c < K; ++c) value -= S[a][c] * x[c];
+      x[a] = value / S[a][a];
+    }
+    double correction = 0.0;
+    for (int a = 0; a < K; ++a) {
+      kt[j * ld + a] = x[a];
+      correction += x[a] * nu[a];
+    }
+    dx[j] = correction;
+  }
+  // P ← P − Kᵀᵀ HP.
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double* column = p + j * n;
+    const double* hpColumn = hp + j * ld;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double* ktColumn = kt + i * ld;
+      double sum = 0.0;
+      for (int a = 0; a < K; ++a) sum += ktColumn[a] * hpColumn[a];
+      column[i] -= sum;
+    }
+  }
+  return true;
+}
+}  // namespace
+
+int KalmanUpdate::plainBatch(Eigen::MatrixXd& P, int k, Eigen::VectorXd& dx, FilterHealth& health) {
+  const Eigen::Index n = P.rows(), ld = H_.rows();
+  double nis = 0.0;
+  bool positive = false;
+  auto run = [&]<int K>() {
+    positive = plainBatchKernel<K>(n, ld, H_.data(), rn_.data(), nu_.data(), P.data(), HP_.data(), Kt_.data(),
+                                   S_.data(), dx.data(), nis);
+  };
+  switch (k) {
+    case 2: run.template operator()<2>(); break;
+    case 3: run.template operator()<3>(); break;
+    case 4: run.template operator()<4>(); break;
+    case 5: run.template operator()<5>(); break;
+    case 6: run.template operator()<6>(); break;
+    case 7: run.template operator()<7>(); break;
+    case 8: run.template operator()<8>(); break;
+    default: throw Error("KalmanUpdate: plainBatch called with " + std::to_string(k) + " readings");
+  }
+  if (!positive) {
+    ++health.notPositiveDefinite;
+    return 0;
+  }
   return accept(P, k, nis, health);
 }
 

@@ -44,6 +44,8 @@ private:
                       const Eigen::VectorXd& variance,
                       const Eigen::Array<bool, Eigen::Dynamic, 1>& available, Eigen::VectorXd& dx,
                       FilterHealth& health);
+  // The batch update on the first k (2 … 8) rows of H_, nu_, rn_ by plain loops (small P).
+  int plainBatch(Eigen::MatrixXd& P, int k, Eigen::VectorXd& dx, FilterHealth& health);
   bool gated(const Eigen::MatrixXd& P, const Eigen::MatrixXd& H, Eigen::Index channel,
              double innovation, double variance);
   // One scalar reading with row h = H.row(channel), residual r and variance σ²: s = h P hᵀ + σ² (written to

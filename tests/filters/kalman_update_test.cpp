@@ -79,3 +79,33 @@ TEST_CASE("KalmanUpdate with one reading is the textbook scalar update", "[filte
     CHECK(health.updates == 1);
   }
 }
+
+TEST_CASE("KalmanUpdate in batch is the textbook update, through the plain loops and through Eigen",
+          "[filters][kalman]") {
+  std::mt19937 rng(9);
+  // (states, readings): plain loops up to 8 readings on up to 32 states, Eigen beyond either.
+  for (const auto& [n, channels] : {std::pair<int, int>{4, 2}, {28, 6}, {28, 12}, {40, 3}}) {
+    INFO("states " << n << ", readings " << channels);
+    const Eigen::MatrixXd P0 = randomSpd(n, rng);
+    const Eigen::MatrixXd H = Eigen::MatrixXd::Random(channels + 1, n);
+    const Eigen::VectorXd innovation = Eigen::VectorXd::Random(channels + 1);
+    Eigen::VectorXd variance(channels + 1);
+    for (int c = 0; c <= channels; ++c) variance[c] = 0.1 + 0.05 * c;
+    Eigen::Array<bool, Eigen::Dynamic, 1> available = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(channels + 1, true);
+    available[0] = false;  // the first channel has no reading
+    mbobs::filters::KalmanUpdate update(n, channels + 1);
+    Eigen::MatrixXd P = P0;
+    Eigen::VectorXd dx(n);
+    mbobs::FilterHealth health;
+    REQUIRE(update.apply(P, H, innovation, variance, available, dx, health) == channels);
+    const Eigen::MatrixXd Hk = H.bottomRows(channels);
+    const Eigen::VectorXd nu = innovation.tail(channels);
+    const Eigen::MatrixXd S = Hk * P0 * Hk.transpose() + Eigen::MatrixXd(variance.tail(channels).asDiagonal());
+    const Eigen::MatrixXd K = P0 * Hk.transpose() * S.inverse();
+    CHECK((dx - K * nu).norm() <= 1e-11 * (K * nu).norm());
+    CHECK((P - (P0 - K * Hk * P0)).norm() <= 1e-11 * P0.norm());
+    const double nis = nu.dot(S.ldlt().solve(nu));
+    CHECK(std::abs(update.nis() - nis) <= 1e-11 * nis);
+    CHECK((P - P.transpose()).norm() == 0.0);
+  }
+}
