@@ -45,7 +45,9 @@ public:
     lambda_.setZero();
     previousAcceleration_.setZero();
     started_ = false;
+    jacobianValid_ = false;
   }
+  const Eigen::MatrixXd* lastConstraintJacobian() const override { return jacobianValid_ ? &phiq_ : nullptr; }
   void accelerations(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef qpp) override {
     if (!matrixR_) matrixR_ = makeMatrixR(model_);
     matrixR_->extraForce() = extra_;
@@ -70,6 +72,7 @@ public:
 
     StepReport report;
     report.converged = false;
+    jacobianValid_ = false;
     while (report.iterations < options_.maxIterations) {
       if (!model_.hasConstantMassMatrix()) model_.massMatrix(s.q, M_);
       model_.constraintJacobian(s.q, phiq_);
@@ -125,6 +128,7 @@ public:
     }
     previousAcceleration_ = s.qpp;
     s.t = tNew;
+    jacobianValid_ = report.converged;
     return report;
   }
 
@@ -137,6 +141,7 @@ private:
   std::unique_ptr<LinearSolver> tangent_;
   std::unique_ptr<AccelerationSolver> matrixR_;
   bool started_ = false;  ///< a step was taken since construction or reset()
+  bool jacobianValid_ = false;  ///< phiq_ is that of the last step, which converged
 };
 
 }  // namespace

@@ -21,6 +21,7 @@ KinematicDerivatives::KinematicDerivatives(const Model& model, PositionSolverOpt
   Sc_.resize(n);
   zpp_.resize(f);
   work_n_.resize(n);
+  seenColumns_.resize(static_cast<std::size_t>(n));
   if (kinematics_.usesSparsePath()) {
     sparse_ = std::make_unique<detail::SparseEvaluation>(model);
     dotValues_.resize(static_cast<Eigen::Index>(sparse_->jacobianPattern().size()));
@@ -38,15 +39,6 @@ inline void addScaledRow(double v, const Eigen::MatrixXd& B, Eigen::Index c, Mat
   for (Eigen::Index j = 0; j < f; ++j) target[j * outStride] += v * source[j * bStride];
 }
 
-// out = 0 (a block of a larger matrix, few rows × f): row by row along the strided rows, as
-// column by column the compiler makes each column's few entries a call to memset.
-inline void setZeroByRows(MatrixRef out) {
-  const Eigen::Index cols = out.cols(), stride = out.outerStride();
-  double* data = out.data();
-  for (Eigen::Index i = 0; i < out.rows(); ++i)
-    for (Eigen::Index j = 0; j < cols; ++j) data[j * stride + i] = 0.0;
-}
-
 // out(r, :) += Σ over the pattern entries (r, c) of scale·values[k]·B(c, :) (out m×f, B n×f): a
 // product with a matrix that lives on the Jacobian's pattern, nnz·f multiply-adds.
 void addPatternProduct(const SparsityPattern& pattern, const Eigen::VectorXd& values, double scale,
@@ -62,8 +54,8 @@ void addPatternProduct(const SparsityPattern& pattern, const Eigen::VectorXd& va
 KinematicDerivatives::~KinematicDerivatives() = default;
 
 void KinematicDerivatives::compute(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp,
-                                   double t) {
-  computeVelocityLevel(q, qp, t);  // R, ∂q̇/∂z = −S Φ̇q R, and Φ̇q(q, q̇) for below
+                                   double t, const Eigen::MatrixXd* constraintJacobian) {
+  computeVelocityLevel(q, qp, t, constraintJacobian);  // R, ∂q̇/∂z = −S Φ̇q R, and Φ̇q(q, q̇) for below
   velocityLevelOnly_ = false;
   const auto& R = kinematics_.R();
   // ∂q̈/∂ż = S c_q̇ R with c_q̇ = −2 Φ̇q
@@ -103,10 +95,14 @@ void KinematicDerivatives::compute(ConstVectorRef q, ConstVectorRef qp, ConstVec
   kinematics_.applySToColumns(work_mf_, dqppDz_);
 }
 
-void KinematicDerivatives::computeVelocityLevel(ConstVectorRef q, ConstVectorRef qp, double t) {
+void KinematicDerivatives::computeVelocityLevel(ConstVectorRef q, ConstVectorRef qp, double t,
+                                                const Eigen::MatrixXd* constraintJacobian) {
   velocityLevelOnly_ = true;
   kinematics_.setTime(t);
-  kinematics_.setConfiguration(q);
+  if (constraintJacobian)
+    kinematics_.setConfiguration(q, *constraintJacobian);
+  else
+    kinematics_.setConfiguration(q);
   const auto& R = kinematics_.R();
   // ∂q̇/∂z = −S Φ̇q R (compute() starts from here)
   if (sparse_) {
@@ -141,30 +137,46 @@ void KinematicDerivatives::rColumnJacobian(int i, MatrixRef out) {
 
 void KinematicDerivatives::independentJacobians(ConstMatrixRef hq, ConstMatrixRef hqp,
                                                 ConstMatrixRef hqpp, MatrixRef hz, MatrixRef hzp,
-                                                MatrixRef hzpp) const {
+                                                MatrixRef hzpp) {
   const auto& R = kinematics_.R();
-  setZeroByRows(hz);
-  setZeroByRows(hzp);
-  setZeroByRows(hzpp);
-  // One pass over the sensors' entries: each nonzero of hq, hq̇, hq̈ adds its rows of R and of the
-  // derivatives to the few rows of the result it belongs to.
   const bool accelerationLevel = !velocityLevelOnly_;
-  for (Eigen::Index k = 0; k < hq.cols(); ++k)
-    for (Eigen::Index r = 0; r < hq.rows(); ++r) {
-      const double byPosition = hq(r, k), byVelocity = hqp(r, k), byAcceleration = hqpp(r, k);
-      if (byPosition != 0.0) addScaledRow(byPosition, R, k, hz, r);
-      if (byVelocity != 0.0) {
-        addScaledRow(byVelocity, dqpDz_, k, hz, r);
-        addScaledRow(byVelocity, R, k, hzp, r);
-      }
-      if (byAcceleration != 0.0) {
-        if (accelerationLevel) {
-          addScaledRow(byAcceleration, dqppDz_, k, hz, r);
-          addScaledRow(byAcceleration, dqppDzp_, k, hzp, r);
-        }
-        addScaledRow(byAcceleration, R, k, hzpp, r);
-      }
+  const Eigen::Index n = R.rows(), f = R.cols();
+  // Row by row: first the coordinates the sensor row sees (a few: those of the bodies it is
+  // attached to), then each entry of the result as one sum over them, written once.
+  for (Eigen::Index r = 0; r < hq.rows(); ++r) {
+    int seen = 0;
+    bool seesAcceleration = false;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const bool acceleration = hqpp(r, k) != 0.0;
+      seesAcceleration = seesAcceleration || acceleration;
+      if (acceleration || hq(r, k) != 0.0 || hqp(r, k) != 0.0) seenColumns_[static_cast<std::size_t>(seen++)] = static_cast<int>(k);
     }
+    for (Eigen::Index j = 0; j < f; ++j) {
+      const double* rColumn = R.data() + j * n;
+      const double* velocityColumn = dqpDz_.data() + j * n;
+      double byPosition = 0.0, byVelocity = 0.0, byAcceleration = 0.0;
+      for (int t = 0; t < seen; ++t) {
+        const int k = seenColumns_[static_cast<std::size_t>(t)];
+        const double a = hq(r, k), b = hqp(r, k);
+        byPosition += a * rColumn[k] + b * velocityColumn[k];
+        byVelocity += b * rColumn[k];
+      }
+      if (seesAcceleration)
+        for (int t = 0; t < seen; ++t) {
+          const int k = seenColumns_[static_cast<std::size_t>(t)];
+          const double c = hqpp(r, k);
+          if (c == 0.0) continue;
+          if (accelerationLevel) {
+            byPosition += c * dqppDz_(k, j);
+            byVelocity += c * dqppDzp_(k, j);
+          }
+          byAcceleration += c * rColumn[k];
+        }
+      hz(r, j) = byPosition;
+      hzp(r, j) = byVelocity;
+      hzpp(r, j) = byAcceleration;
+    }
+  }
 }
 
 }  // namespace mbobs

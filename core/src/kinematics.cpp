@@ -167,6 +167,27 @@ void Kinematics::setConfiguration(ConstVectorRef q) {
   q_ = q;
   evaluateJacobian(q_);
   factorize();
+  computeR();
+}
+
+void Kinematics::setConfiguration(ConstVectorRef q, const Eigen::MatrixXd& constraintJacobian) {
+  if (lu_->dependent) {
+    setConfiguration(q);
+    return;
+  }
+  if (constraintJacobian.rows() != phiq_.rows() || constraintJacobian.cols() != phiq_.cols())
+    throw Error("model '" + model_.name() + "': a constraint Jacobian of " + std::to_string(constraintJacobian.rows()) +
+                "x" + std::to_string(constraintJacobian.cols()) + " given, expected " +
+                std::to_string(phiq_.rows()) + "x" + std::to_string(phiq_.cols()));
+  q_ = q;
+  const double* source = constraintJacobian.data();
+  double* target = phiq_.data();
+  for (Eigen::Index k = 0; k < phiq_.size(); ++k) target[k] = source[k];
+  factorize();
+  computeR();
+}
+
+void Kinematics::computeR() {
   const auto& dep = model_.dependentIndices();
   const auto& ind = model_.independentIndices();
   const Eigen::Index m = phiIndependent_.rows(), n = R_.rows();

@@ -436,10 +436,13 @@ void ErrorEkf::step(const Measurement& measurement) {
         linearisedModel && ((dynamicAcceleration_ && linearise) || ++readingStepsSinceSensitivity_ >= sensitivityRefresh_ ||
                             (!quasiStaticColumns_.empty() && !haveQuasiStatic_));
     if (linearise || refresh) {
+      // Φq as ALI3-P left it (its last iterate, within its tolerance of q) where it keeps one:
+      // the linkages' dense path, where evaluating it again was a sixth of the filter's work.
+      const Eigen::MatrixXd* constraintJacobian = stepper_->lastConstraintJacobian();
       if (accelerationSensors_)
-        derivatives_->compute(state_.q, state_.qp, state_.qpp, state_.t);
+        derivatives_->compute(state_.q, state_.qp, state_.qpp, state_.t, constraintJacobian);
       else
-        derivatives_->computeVelocityLevel(state_.q, state_.qp, state_.t);
+        derivatives_->computeVelocityLevel(state_.q, state_.qp, state_.t, constraintJacobian);
       derivatives_->independentJacobians(hq_, hqp_, hqpp_, Hlinear_.leftCols(f), Hlinear_.rightCols(f), hzpp_);
       if (dynamicAcceleration_ || refresh) sensitivity_.compute(state_.q, state_.qp, state_.t, derivatives_->R());
       if (refresh) {

@@ -49,6 +49,12 @@ public:
   virtual Eigen::VectorXd& extraForce() = 0;
   /// The accelerations this formulation gives at (q, q̇, t), for initial states.
   virtual void accelerations(ConstVectorRef q, ConstVectorRef qp, double t, VectorRef qpp) = 0;
+  /// The constraint Jacobian Φq (m×n) the last step ended with, for a filter that linearises at
+  /// the state it returned and need not evaluate Φq again; null if the formulation keeps none
+  /// densely (the default), before the first step, and after a step that did not converge.
+  /// ALI3-P's is that of its last Newton iterate, one correction (‖Δq‖₂ ≤ its tolerance) from
+  /// the returned q, and its velocity projection used it: q̇ lies in its null space.
+  virtual const Eigen::MatrixXd* lastConstraintJacobian() const { return nullptr; }
 };
 
 /// Matrix-R formulation (spec §3.1): z̈ = (RᵀMR)⁻¹ Rᵀ(Q − M S c), q̈ = R z̈ + S c.

@@ -6,6 +6,7 @@
 /// with c = −Φ̇q q̇, c_q̇ = −2 Φ̇q, R_{z,i} = −S Φ̇q(q, R_i) R and ∂(Sc)/∂q = S(c_q − Φ̇q(q, Sc)).
 /// A workspace: sized once per model, no allocation in compute().
 #include <memory>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -26,14 +27,18 @@ public:
 
   /// Evaluate everything at (q, q̇, q̈) and time t (which matters only for driving
   /// constraints); q̈'s independent entries are the z̈ held fixed.
-  void compute(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, double t = 0.0);
+  /// `constraintJacobian`, if given, is Φq at (or within a solver tolerance of) q, used instead
+  /// of evaluating it (Kinematics::setConfiguration).
+  void compute(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, double t = 0.0,
+               const Eigen::MatrixXd* constraintJacobian = nullptr);
 
   /// Only R and ∂q̇/∂z at (q, q̇): what the sensor Jacobians need when no sensor depends on q̈
   /// (SensorSet::dependsOnAcceleration() false). Costs f + f solves with Φd and one Φ̇q·R
   /// (sparse on the sparse path) instead of compute()'s 2f + 1 solves and two more products. Until
   /// the next compute(), independentJacobians() leaves out the ∂q̈ terms (they are multiplied
   /// by hq̈ = 0) and the acceleration accessors are not valid.
-  void computeVelocityLevel(ConstVectorRef q, ConstVectorRef qp, double t = 0.0);
+  void computeVelocityLevel(ConstVectorRef q, ConstVectorRef qp, double t = 0.0,
+                            const Eigen::MatrixXd* constraintJacobian = nullptr);
 
   const Eigen::MatrixXd& R() const { return kinematics_.R(); }  ///< n×f
   const Eigen::MatrixXd& velocityByPosition() const { return dqpDz_; }        ///< ∂q̇/∂z, n×f
@@ -46,7 +51,7 @@ public:
   /// dh/dz = hq R + hq̇ ∂q̇/∂z + hq̈ ∂q̈/∂z, dh/dż = hq̇ R + hq̈ ∂q̈/∂ż, dh/dz̈ = hq̈ R, summed over
   /// the nonzero entries of hq, hq̇, hq̈ only (a sensor touches a few coordinates).
   void independentJacobians(ConstMatrixRef hq, ConstMatrixRef hqp, ConstMatrixRef hqpp,
-                            MatrixRef hz, MatrixRef hzp, MatrixRef hzpp) const;
+                            MatrixRef hz, MatrixRef hzp, MatrixRef hzpp);
 
   Kinematics& kinematics() { return kinematics_; }
 
@@ -64,6 +69,7 @@ private:
   Eigen::MatrixXd cq_;           // ∂(Φ̇q q̇)/∂q = −∂c/∂q, m×n
   Eigen::MatrixXd dqpDz_, dqppDz_, dqppDzp_;
   Eigen::VectorXd c_, Sc_, zpp_, work_n_;
+  std::vector<int> seenColumns_;  // independentJacobians: the coordinates a sensor row sees
 };
 
 }  // namespace mbobs

@@ -61,6 +61,10 @@ public:
 
   /// Evaluate Φq(q), factorize Φd and compute R(q). Throws NumericalError if Φd is singular.
   void setConfiguration(ConstVectorRef q);
+  /// As setConfiguration(q), with Φq (m×n) given instead of evaluated: one the caller already
+  /// has at q, or close enough to it (TimeStepper::lastConstraintJacobian). On the sparse path
+  /// it is ignored and Φq evaluated (its values live on the pattern there).
+  void setConfiguration(ConstVectorRef q, const Eigen::MatrixXd& constraintJacobian);
   /// As setConfiguration but without computing R (which keeps its previous value): for callers
   /// that need only the velocity and acceleration problems and S at q (f solves fewer).
   void factorizeAt(ConstVectorRef q);
@@ -106,6 +110,7 @@ private:
   PositionSolveReport newtonPosition(VectorRef q, double tolerance, int maxIterations, bool refactorize);
   void factorize();
   void evaluateJacobian(ConstVectorRef q);
+  void computeR();  ///< R from the current factorization
   /// out = Φd⁻¹ rhs with the current factorization (out may be rhs).
   void solveDependent(ConstVectorRef rhs, Eigen::VectorXd& out);
   const Model& model_;
