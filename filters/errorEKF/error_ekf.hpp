@@ -58,6 +58,9 @@
 /// adds M, K and C and their products with R at every linearisation with acceleration readings:
 /// on their sparse patterns, O(nnz·f + n·f²), for a model with a sparse structure; dense
 /// (O(n²f)) otherwise. With "linearisation_refresh_steps" n all of that comes once in n steps.
+/// On the dense path R and ∂q̇/∂z are built on the Φq ALI3-P ended its step with
+/// (TimeStepper::lastConstraintJacobian, within its Newton tolerance of q) instead of a fresh
+/// evaluation.
 #include <memory>
 
 #include <Eigen/LU>
