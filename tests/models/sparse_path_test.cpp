@@ -142,10 +142,14 @@ TEST_CASE("sparse path: ALI3-P gives the dense trajectory on the five-bar", "[fo
 TEST_CASE("sparse path: ALI3-P gives the dense trajectory on the closed chain", "[formulations][sparse]") {
   check(mbobs::models::NBarChain(mbobs::models::NBarChainParameters(8)), 1.0, 5.0);
   check(mbobs::models::NBarChain(mbobs::models::NBarChainParameters(40)), 1.0, 2.0);
-  // "ali3p" chooses the sparse path on every chain (n ≥ kSparseCoordinateThreshold = 5).
-  const mbobs::models::NBarChain smallest{mbobs::models::NBarChainParameters(2)};
-  CHECK(smallest.coordinateCount() >= mbobs::kSparseCoordinateThreshold);
-  CHECK(mbobs::makeFormulation(smallest, "ali3p")->name() == "ali3p-sparse");
+  // "ali3p" chooses the sparse path from N = 4 (n = 9 ≥ kSparseCoordinateThreshold = 7) and the
+  // dense one for N = 2 (n = 5), where the dense kernels are as fast (docs/performance.md).
+  const mbobs::models::NBarChain four{mbobs::models::NBarChainParameters(4)};
+  CHECK(four.coordinateCount() >= mbobs::kSparseCoordinateThreshold);
+  CHECK(mbobs::makeFormulation(four, "ali3p")->name() == "ali3p-sparse");
+  const mbobs::models::NBarChain two{mbobs::models::NBarChainParameters(2)};
+  CHECK(two.coordinateCount() < mbobs::kSparseCoordinateThreshold);
+  CHECK(mbobs::makeFormulation(two, "ali3p")->name() == "ali3p");
 }
 #endif
 

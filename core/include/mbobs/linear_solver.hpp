@@ -30,10 +30,12 @@ enum class LinearSolverChoice { dense, sparse, automatic };
 /// Automatic choice: the sparse path for a model that provides its sparse structure
 /// (Model::hasSparseStructure) and has at least this many coordinates; dense otherwise (so
 /// always dense on the linkages, whose sparse structure is the dense default). Measured by
-/// bench_scaling (docs/performance.md): on both chains one ALI3-P step and one errorEKF step are
-/// already 10–20 % cheaper on the sparse path at N = 2 (n = 5 and 6, the smallest chains) and the
-/// gap widens with n (×1.6–1.8 at n = 9–12, ×40–50 at n ≈ 130).
-inline constexpr int kSparseCoordinateThreshold = 5;
+/// bench_scaling (docs/performance.md, 2026-12-22): at N = 2 (n = 5 and 6, the smallest chains)
+/// the dense path is as fast or faster since its own small-matrix kernels (one ALI3-P step on
+/// the pendulum chain 1.60 against 1.80 µs, errorEKF on the closed chain 2.61 against 2.88), from
+/// N = 4 (n = 9 and 12) the sparse one is ×1.4–1.5 faster, and the gap widens with n (×40–50 at
+/// n ≈ 130). Until 2026-12-22 the threshold was 5, when the sparse path won already at N = 2.
+inline constexpr int kSparseCoordinateThreshold = 7;
 
 /// Whether `choice` means the sparse path for `model`.
 MBOBS_VISIBLE bool usesSparsePath(const Model& model, LinearSolverChoice choice);
