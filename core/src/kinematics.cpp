@@ -1,6 +1,7 @@
 #include "mbobs/index_ops.hpp"
 #include "mbobs/kinematics.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "lu_factorization.hpp"
@@ -34,8 +35,8 @@ Kinematics::Kinematics(const Model& model, PositionSolverOptions options)
   q_ = Eigen::VectorXd::Zero(n);
   phi_.resize(m);
   phiq_.resize(m, n);
-  phiDependent_.resize(m, m);
   phiIndependent_.resize(m, f);
+  columns_.resize(m, std::max(f, 1));
   R_ = Eigen::MatrixXd::Zero(n, f);
   rhs_.resize(m);
   delta_.resize(m);
@@ -72,7 +73,6 @@ Kinematics::Kinematics(const Model& model, PositionSolverOptions options)
       else
         sp.dependentSlot[k] = sp.dependent->slot(pattern.row[k], position[col]);
     }
-    phiDependent_.resize(0, 0);
     // A first factorization now, at the initial guess, so that KLU allocates its factors here
     // and not in the first step (a singular guess just leaves that to the first step).
     try {
@@ -109,6 +109,15 @@ void Kinematics::evaluateJacobian(ConstVectorRef q) {
   } else {
     model_.constraintJacobian(q, phiq_);
   }
+}
+
+void Kinematics::solveDependentColumns(double* block, Eigen::Index count) {
+  const Eigen::Index m = phiIndependent_.rows();
+  if (lu_->dependent) {
+    for (Eigen::Index j = 0; j < count; ++j) lu_->dependent->solve(block + j * m);
+    return;
+  }
+  lu_->lu.solveColumnsInPlace(block, m, count);
 }
 
 void Kinematics::solveDependent(ConstVectorRef rhs, Eigen::VectorXd& out) {
@@ -155,9 +164,8 @@ void Kinematics::factorize() {
   }
   const auto& dep = model_.dependentIndices();
   const auto& ind = model_.independentIndices();
-  gatherColumns(phiq_, dep, phiDependent_);
   gatherColumns(phiq_, ind, phiIndependent_);
-  if (!lu_->lu.factorize(phiDependent_, 1e-14))
+  if (!lu_->lu.factorizeColumns(phiq_.data(), phiq_.rows(), dep, 1e-14))
     throw NumericalError("model '" + model_.name() +
                          "': the dependent block of the constraint Jacobian is singular "
                          "(a singular configuration or a NaN state)");
@@ -191,14 +199,18 @@ void Kinematics::computeR() {
   const auto& dep = model_.dependentIndices();
   const auto& ind = model_.independentIndices();
   const Eigen::Index m = phiIndependent_.rows(), n = R_.rows();
-  for (int i = 0; i < model_.dofCount(); ++i) {
-    // Entry by entry: R's columns are short on the linkages (5 to 16), where column
-    // assignments cost more in dispatch than in copying.
-    const double* independentColumn = phiIndependent_.data() + i * m;
-    for (Eigen::Index r = 0; r < m; ++r) rhs_[r] = -independentColumn[r];
-    solveDependent(rhs_, delta_);
+  const int f = model_.dofCount();
+  // −Φd⁻¹ Φi, all f columns in one solve call; entry by entry around it, as R's columns are
+  // short on the linkages (5 to 16), where column assignments cost more in dispatch than in
+  // copying.
+  double* block = columns_.data();
+  const double* independent = phiIndependent_.data();
+  for (Eigen::Index k = 0; k < m * f; ++k) block[k] = -independent[k];
+  solveDependentColumns(block, f);
+  for (int i = 0; i < f; ++i) {
     double* column = R_.data() + i * n;
-    for (std::size_t k = 0; k < dep.size(); ++k) column[dep[k]] = delta_[static_cast<Eigen::Index>(k)];
+    const double* solved = block + i * m;
+    for (std::size_t k = 0; k < dep.size(); ++k) column[dep[k]] = solved[k];
     for (const int k : ind) column[k] = 0.0;
     column[ind[static_cast<std::size_t>(i)]] = 1.0;
   }
@@ -294,17 +306,23 @@ void Kinematics::applySTranspose(ConstVectorRef w, VectorRef out) {
 }
 
 void Kinematics::applySToColumns(ConstMatrixRef c, MatrixRef out) {
-  // Entry by entry: the columns are short on the linkages, where column assignments cost more
-  // in dispatch than in copying.
+  // One solve call for all columns (a few: f), entry by entry around it, as the columns are short
+  // on the linkages, where column assignments cost more in dispatch than in copying.
   const auto& dep = model_.dependentIndices();
   const Eigen::Index m = c.rows();
-  for (Eigen::Index j = 0; j < c.cols(); ++j) {
-    const double* source = c.data() + j * c.outerStride();
-    for (Eigen::Index r = 0; r < m; ++r) rhs_[r] = source[r];
-    solveDependent(rhs_, delta_);
-    double* column = out.data() + j * out.outerStride();
-    for (std::size_t k = 0; k < dep.size(); ++k) column[dep[k]] = delta_[static_cast<Eigen::Index>(k)];
-    for (const int k : model_.independentIndices()) column[k] = 0.0;
+  for (Eigen::Index start = 0; start < c.cols(); start += columns_.cols()) {
+    const Eigen::Index count = std::min<Eigen::Index>(columns_.cols(), c.cols() - start);
+    double* block = columns_.data();
+    for (Eigen::Index j = 0; j < count; ++j) {
+      const double* source = c.data() + (start + j) * c.outerStride();
+      for (Eigen::Index r = 0; r < m; ++r) block[j * m + r] = source[r];
+    }
+    solveDependentColumns(block, count);
+    for (Eigen::Index j = 0; j < count; ++j) {
+      double* column = out.data() + (start + j) * out.outerStride();
+      for (std::size_t k = 0; k < dep.size(); ++k) column[dep[k]] = block[j * m + static_cast<Eigen::Index>(k)];
+      for (const int k : model_.independentIndices()) column[k] = 0.0;
+    }
   }
 }
 

@@ -100,7 +100,8 @@ void dispatch(int n, Kernel&& kernel) {
 
 LuFactorization::LuFactorization(int n)
     : n_(n), lu_(n <= kSmallSize ? n : 0, n <= kSmallSize ? n : 0),
-      interchange_(static_cast<std::size_t>(n <= kSmallSize ? n : 0)), large_(n > kSmallSize ? n : 0) {}
+      interchange_(static_cast<std::size_t>(n <= kSmallSize ? n : 0)), large_(n > kSmallSize ? n : 0),
+      gathered_(n > kSmallSize ? n : 0, n > kSmallSize ? n : 0) {}
 
 bool LuFactorization::factorize(ConstMatrixRef A, double relativePivotTolerance) {
   if (n_ == 0) return true;
@@ -130,6 +131,45 @@ bool LuFactorization::factorize(ConstMatrixRef A, double relativePivotTolerance)
   }
   // NaN fails both comparisons, so a NaN pivot is refused too.
   return smallest > relativePivotTolerance * largest && std::isfinite(largest);
+}
+
+bool LuFactorization::factorizeColumns(const double* source, Eigen::Index leadingDimension,
+                                       const std::vector<int>& columns, double relativePivotTolerance) {
+  if (n_ > kSmallSize) {
+    // Eigen's blocked path wants a matrix: gather into its input (above 16 the copy is small
+    // against the factorization).
+    for (int j = 0; j < n_; ++j)
+      for (int i = 0; i < n_; ++i) gathered_(i, j) = source[columns[static_cast<std::size_t>(j)] * leadingDimension + i];
+    return factorize(gathered_, relativePivotTolerance);
+  }
+  if (n_ == 0) return true;
+  double* a = lu_.data();
+  double poison = 0.0;
+  for (int j = 0; j < n_; ++j) {
+    const double* column = source + columns[static_cast<std::size_t>(j)] * leadingDimension;
+    for (int i = 0; i < n_; ++i) {
+      a[j * n_ + i] = column[i];
+      poison += 0.0 * column[i];
+    }
+  }
+  if (!(poison == 0.0)) return false;
+  double smallest = 0.0, largest = 0.0;
+  dispatch(n_, [&]<int N>() { factorizeKernel<N>(a, interchange_.data(), n_, smallest, largest); });
+  return smallest > relativePivotTolerance * largest && std::isfinite(largest);
+}
+
+void LuFactorization::solveColumnsInPlace(double* B, Eigen::Index leadingDimension, Eigen::Index count) const {
+  if (n_ > kSmallSize) {
+    for (Eigen::Index j = 0; j < count; ++j) {
+      Eigen::Map<Eigen::VectorXd> column(B + j * leadingDimension, n_);
+      column = large_.solve(column);
+    }
+    return;
+  }
+  dispatch(n_, [&]<int N>() {
+    for (Eigen::Index j = 0; j < count; ++j)
+      solveKernel<N>(lu_.data(), interchange_.data(), n_, B + j * leadingDimension);
+  });
 }
 
 void LuFactorization::solve(ConstVectorRef b, VectorRef x) const {

@@ -30,8 +30,14 @@ public:
   /// or singular to `relativePivotTolerance`: the smallest |U_kk| is not above
   /// relativePivotTolerance times the largest.
   bool factorize(ConstMatrixRef A, double relativePivotTolerance);
+  /// As factorize(A) with A = the given columns of `source` (rows × `leadingDimension`
+  /// column-major storage with n rows), copied straight into the factorization.
+  bool factorizeColumns(const double* source, Eigen::Index leadingDimension, const std::vector<int>& columns,
+                        double relativePivotTolerance);
   /// x = A⁻¹ b (x may be b).
   void solve(ConstVectorRef b, VectorRef x) const;
+  /// B ← A⁻¹ B for `count` columns of n entries, `leadingDimension` apart.
+  void solveColumnsInPlace(double* B, Eigen::Index leadingDimension, Eigen::Index count) const;
   /// x ← A⁻ᵀ x.
   void solveTransposedInPlace(VectorRef x) const;
 
@@ -40,6 +46,7 @@ private:
   Eigen::MatrixXd lu_;             // small n: L (unit, below the diagonal) and U
   std::vector<int> interchange_;   // small n: row k was swapped with row interchange_[k] ≥ k
   Eigen::PartialPivLU<Eigen::MatrixXd> large_;  // n > kSmallSize
+  Eigen::MatrixXd gathered_;                     // n > kSmallSize: factorizeColumns' input
 };
 
 }  // namespace mbobs::detail

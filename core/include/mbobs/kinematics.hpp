@@ -113,13 +113,15 @@ private:
   void computeR();  ///< R from the current factorization
   /// out = Φd⁻¹ rhs with the current factorization (out may be rhs).
   void solveDependent(ConstVectorRef rhs, Eigen::VectorXd& out);
+  /// block ← Φd⁻¹ block for `count` columns of m entries, stored contiguously.
+  void solveDependentColumns(double* block, Eigen::Index count);
   const Model& model_;
   PositionSolverOptions options_;
   Eigen::VectorXd q_;
   Eigen::VectorXd phi_;
   mutable Eigen::MatrixXd phiq_;
-  Eigen::MatrixXd phiDependent_;
   Eigen::MatrixXd phiIndependent_;
+  Eigen::MatrixXd columns_;  ///< m×f: right-hand sides solved together (R, S's columns)
   Eigen::MatrixXd R_;
   Eigen::VectorXd rhs_;
   Eigen::VectorXd delta_;
