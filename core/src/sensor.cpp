@@ -14,4 +14,10 @@ Sensor::Sensor(Eigen::VectorXd noiseStd, double samplePeriod)
 
 Sensor::~Sensor() = default;
 
+void Sensor::measureWithJacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, VectorRef y,
+                                  MatrixRef hq, MatrixRef hqp, MatrixRef hqpp) const {
+  measure(q, qp, qpp, y);
+  jacobians(q, qp, qpp, hq, hqp, hqpp);
+}
+
 }  // namespace mbobs

@@ -65,4 +65,15 @@ void SensorSet::jacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qp
   }
 }
 
+void SensorSet::measureWithJacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, VectorRef y,
+                                     MatrixRef hq, MatrixRef hqp, MatrixRef hqpp,
+                                     const Eigen::Array<bool, Eigen::Dynamic, 1>& available) const {
+  for (std::size_t i = 0; i < sensors_.size(); ++i) {
+    if (!hasReading(i, available)) continue;
+    const int rows = sensors_[i]->dimension();
+    sensors_[i]->measureWithJacobians(q, qp, qpp, y.segment(offsets_[i], rows), hq.middleRows(offsets_[i], rows),
+                                      hqp.middleRows(offsets_[i], rows), hqpp.middleRows(offsets_[i], rows));
+  }
+}
+
 }  // namespace mbobs

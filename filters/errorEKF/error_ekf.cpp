@@ -412,21 +412,22 @@ void ErrorEkf::step(const Measurement& measurement) {
   if (measurement.any()) {
     if (timing) lap(mark, phases_.update);
     const auto& available = measurement.available;
-    sensors_->measure(state_.q, state_.qp, state_.qpp, predicted_, available);
-    sensors_->jacobians(state_.q, state_.qp, state_.qpp, hq_, hqp_, hqpp_, available);
+    sensors_->measureWithJacobians(state_.q, state_.qp, state_.qpp, predicted_, hq_, hqp_, hqpp_, available);
     // A reading that sees a dependent coordinate (or, with the dynamic acceleration Jacobian,
     // an acceleration) needs the linearisation: R and ∂q̇/∂z (and ∂q̈/∂z and the sensitivity).
     // Its row of H is re-evaluated once it is linearisation_refresh_steps old; readings of
     // independent coordinates alone (a vehicle's wheel Hall sensors) need none of it: R's
     // independent rows are the identity and those of ∂q̇/∂z, ∂q̈/∂z zero, so their H is the
     // sensors' own independent columns, exactly, at every step.
+    // (Only the position-problem correction keeps rows; the others linearise at every step.)
     bool stale = false;
-    for (Eigen::Index c = 0; c < available.size(); ++c) {
-      if (!available[c]) continue;
-      const bool needs = needsLinearisation(c);
-      rowNeedsLinearisation_[c] = needs;
-      stale = stale || (needs && stepIndex_ - linearisedAt_[static_cast<std::size_t>(c)] >= linearisationRefresh_);
-    }
+    if (positionProblemCorrection_)
+      for (Eigen::Index c = 0; c < available.size(); ++c) {
+        if (!available[c]) continue;
+        const bool needs = needsLinearisation(c);
+        rowNeedsLinearisation_[c] = needs;
+        stale = stale || (needs && stepIndex_ - linearisedAt_[static_cast<std::size_t>(c)] >= linearisationRefresh_);
+      }
     // The dynamic transition and the quasi-static response are refreshed from the sensitivity
     // at this predicted state: at every step that evaluates it for the acceleration readings,
     // else every n-th reading step.
@@ -454,8 +455,9 @@ void ErrorEkf::step(const Measurement& measurement) {
         Hlinear_.leftCols(f).noalias() += hzpp_ * sensitivity_.byPosition();
         Hlinear_.rightCols(f).noalias() += hzpp_ * sensitivity_.byVelocity();
       }
-      for (Eigen::Index c = 0; c < available.size(); ++c)
-        if (available[c]) linearisedAt_[static_cast<std::size_t>(c)] = stepIndex_;
+      if (positionProblemCorrection_)
+        for (Eigen::Index c = 0; c < available.size(); ++c)
+          if (available[c]) linearisedAt_[static_cast<std::size_t>(c)] = stepIndex_;
       ++phases_.linearisations;
     } else {
       for (Eigen::Index c = 0; c < available.size(); ++c) {

@@ -57,4 +57,19 @@ void Gyroscope::jacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qp
   segment_.scatter(rotationRateGradientW(d, L2), hqp);
 }
 
+void Gyroscope::measureWithJacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, VectorRef y,
+                                     MatrixRef hq, MatrixRef hqp, MatrixRef hqpp) const {
+  // The segment, its length and its rate once for h and both Jacobians.
+  checkStateSizes(name_, n_, q, qp, qpp);
+  checkOutputSize(name_, 1, y);
+  checkJacobianShapes(name_, 1, n_, hq, hqp, hqpp);
+  const Eigen::Vector2d d = segment_.difference(q);
+  const double L2 = checkedSquaredLength(d, name_);
+  const Eigen::Vector2d w = segment_.differenceRate(qp);
+  y[0] = rotationRate(d, w, L2);
+  zeroJacobians(hq, hqp, hqpp);
+  segment_.scatter(rotationRateGradientD(d, w, L2), hq);
+  segment_.scatter(rotationRateGradientW(d, L2), hqp);
+}
+
 }  // namespace mbobs::sensors

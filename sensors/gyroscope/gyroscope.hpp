@@ -30,6 +30,8 @@ public:
                VectorRef y) const override;
   void jacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, MatrixRef hq,
                  MatrixRef hqp, MatrixRef hqpp) const override;
+  void measureWithJacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, VectorRef y, MatrixRef hq,
+                            MatrixRef hqp, MatrixRef hqpp) const override;
 
 private:
   struct Setup;

@@ -107,3 +107,37 @@ TEST_CASE("sensors: Jacobians off the constraint manifold and far from the origi
     }
   }
 }
+
+TEST_CASE("sensors: measureWithJacobians gives exactly what measure and jacobians give") {
+  std::mt19937 rng(20261222);
+  for (const auto& model : models()) {
+    SECTION(model->name()) {
+      std::vector<std::unique_ptr<mbobs::Sensor>> sensors;
+      for (const auto& body : model->planarBodies()) {
+        sensors.push_back(make<s::Gyroscope>(*model, {{"attach", body.name}}));  // its own override
+        sensors.push_back(make<s::Angle>(*model, {{"attach", body.name}}));
+        sensors.push_back(make<s::Accelerometer>(*model, {{"attach", body.name}, {"position_m", {1.3, -0.7}}}));
+      }
+      for (const auto& name : model->coordinateNames()) sensors.push_back(make<s::Encoder>(*model, {{"attach", name}}));
+      const int n = model->coordinateCount();
+      for (int i = 0; i < 5; ++i) {
+        const State state = randomState(*model, rng);
+        for (const auto& sensor : sensors) {
+          INFO("sensor " << sensor->name());
+          const int rows = sensor->dimension();
+          Eigen::VectorXd y(rows), yFused(rows);
+          // Filled with garbage first: every entry must be written.
+          Eigen::MatrixXd hq = Eigen::MatrixXd::Constant(rows, n, 7.0), hqp = hq, hqpp = hq;
+          Eigen::MatrixXd fq = Eigen::MatrixXd::Constant(rows, n, -3.0), fqp = fq, fqpp = fq;
+          sensor->measure(state.q, state.qp, state.qpp, y);
+          sensor->jacobians(state.q, state.qp, state.qpp, hq, hqp, hqpp);
+          sensor->measureWithJacobians(state.q, state.qp, state.qpp, yFused, fq, fqp, fqpp);
+          CHECK(yFused == y);
+          CHECK(fq == hq);
+          CHECK(fqp == hqp);
+          CHECK(fqpp == hqpp);
+        }
+      }
+    }
+  }
+}

@@ -27,6 +27,11 @@ public:
   /// ∂h/∂q, ∂h/∂q̇, ∂h/∂q̈ (each dimension() × n), all at (q, q̇, q̈).
   virtual void jacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, MatrixRef hq,
                          MatrixRef hqp, MatrixRef hqpp) const = 0;
+  /// measure() and jacobians() at the same (q, q̇, q̈) in one call, for filters that linearise
+  /// where they predict: a sensor whose h and Jacobians share intermediate terms overrides it to
+  /// evaluate them once. Must give exactly what the two calls give. Default: the two calls.
+  virtual void measureWithJacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, VectorRef y,
+                                    MatrixRef hq, MatrixRef hqp, MatrixRef hqpp) const;
   /// Whether h depends on q̈ (accelerometers); lets filters skip work when it does not.
   virtual bool dependsOnAcceleration() const { return false; }
 

@@ -57,6 +57,11 @@ public:
                const Eigen::Array<bool, Eigen::Dynamic, 1>& available) const;
   void jacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, MatrixRef hq,
                  MatrixRef hqp, MatrixRef hqpp, const Eigen::Array<bool, Eigen::Dynamic, 1>& available) const;
+  /// Both, through each sensor's Sensor::measureWithJacobians (one evaluation of what h and its
+  /// Jacobians share).
+  void measureWithJacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, VectorRef y, MatrixRef hq,
+                            MatrixRef hqp, MatrixRef hqpp,
+                            const Eigen::Array<bool, Eigen::Dynamic, 1>& available) const;
 
   /// Stacked innovation ν = measured − predicted, each sensor's own (angle channels wrapped).
   void innovation(ConstVectorRef measured, ConstVectorRef predicted, VectorRef nu) const;
