@@ -304,21 +304,14 @@ void symmetrize(Eigen::MatrixXd& P) {
     for (Eigen::Index j = i + 1; j < P.cols(); ++j) P(i, j) = P(j, i) = 0.5 * (P(i, j) + P(j, i));
 }
 
-bool isPositiveDefinite(const Eigen::MatrixXd& P, Eigen::MatrixXd& scratch) {
-  const Eigen::Index n = P.rows();
-  if (scratch.rows() != n || scratch.cols() != n) scratch.resize(n, n);
-  if (n > kPlainCholeskyLimit) {
-    // LLT's pivot test (x ≤ 0) lets a NaN through: test the lower triangle first.
-    for (Eigen::Index j = 0; j < n; ++j)
-      if (!P.col(j).tail(n - j).allFinite()) return false;
-    scratch = P;
-    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(scratch);
-    return llt.info() == Eigen::Success;
-  }
-  // Unblocked Cholesky on the lower triangle (what LLT reads), column by column. A NaN or Inf
-  // anywhere in it reaches a later pivot as NaN or ±Inf, which the pivot test refuses.
-  const double* a = P.data();
-  double* l = scratch.data();
+namespace {
+// Unblocked Cholesky of the lower triangle of a (n×n, what LLT reads) into l, column by column;
+// N > 0 fixes n at compile time (the loops unroll: the linkages' 2 and 4 states), N = 0 reads it
+// at run time. A NaN or Inf anywhere in the triangle reaches a later pivot as NaN or ±Inf, which
+// the pivot test refuses.
+template <int N>
+bool choleskyAccepts(const double* a, double* l, Eigen::Index runtimeSize) {
+  const Eigen::Index n = N > 0 ? N : runtimeSize;
   for (Eigen::Index j = 0; j < n; ++j) {
     double pivot = a[j * n + j];
     for (Eigen::Index k = 0; k < j; ++k) pivot -= l[k * n + j] * l[k * n + j];
@@ -332,6 +325,25 @@ bool isPositiveDefinite(const Eigen::MatrixXd& P, Eigen::MatrixXd& scratch) {
     }
   }
   return true;
+}
+}  // namespace
+
+bool isPositiveDefinite(const Eigen::MatrixXd& P, Eigen::MatrixXd& scratch) {
+  const Eigen::Index n = P.rows();
+  if (scratch.rows() != n || scratch.cols() != n) scratch.resize(n, n);
+  if (n > kPlainCholeskyLimit) {
+    // LLT's pivot test (x ≤ 0) lets a NaN through: test the lower triangle first.
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (!P.col(j).tail(n - j).allFinite()) return false;
+    scratch = P;
+    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(scratch);
+    return llt.info() == Eigen::Success;
+  }
+  switch (n) {
+    case 2: return choleskyAccepts<2>(P.data(), scratch.data(), n);
+    case 4: return choleskyAccepts<4>(P.data(), scratch.data(), n);
+    default: return choleskyAccepts<0>(P.data(), scratch.data(), n);
+  }
 }
 
 }  // namespace mbobs::filters
