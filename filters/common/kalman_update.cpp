@@ -91,8 +91,9 @@ int KalmanUpdate::apply(Eigen::MatrixXd& P, const Eigen::MatrixXd& H,
   Eigen::Ref<Eigen::MatrixXd> S = S_.topLeftCorner(k, k);
   S.noalias() = HP * Hk.transpose();
   S.diagonal() += rn_.head(k);
+  // LLT's pivot test (x ≤ 0) lets a NaN through: a non-finite S is refused as not positive.
   Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(S);
-  if (llt.info() != Eigen::Success) {
+  if (llt.info() != Eigen::Success || !llt.matrixLLT().allFinite()) {
     ++health.notPositiveDefinite;
     return 0;
   }

@@ -109,3 +109,27 @@ TEST_CASE("KalmanUpdate in batch is the textbook update, through the plain loops
     CHECK((P - P.transpose()).norm() == 0.0);
   }
 }
+
+TEST_CASE("KalmanUpdate refuses a NaN covariance on every path, leaving P and δx alone", "[filters][kalman]") {
+  std::mt19937 rng(3);
+  // (states, readings): the scalar path, the plain batch, and Eigen's batch (LLT alone would
+  // accept the NaN: its pivot test x ≤ 0 is false for it).
+  for (const auto& [n, channels] : {std::pair<int, int>{4, 1}, {4, 3}, {28, 12}, {40, 2}}) {
+    INFO("states " << n << ", readings " << channels);
+    Eigen::MatrixXd P = randomSpd(n, rng);
+    P(n - 1, n - 2) = P(n - 2, n - 1) = std::numeric_limits<double>::quiet_NaN();
+    const Eigen::MatrixXd before = P;
+    const Eigen::MatrixXd H = Eigen::MatrixXd::Random(channels, n);
+    const Eigen::VectorXd innovation = Eigen::VectorXd::Random(channels);
+    const Eigen::VectorXd variance = Eigen::VectorXd::Constant(channels, 0.2);
+    const Eigen::Array<bool, Eigen::Dynamic, 1> available = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(channels, true);
+    mbobs::filters::KalmanUpdate update(n, channels);
+    Eigen::VectorXd dx = Eigen::VectorXd::Constant(n, 5.0);
+    mbobs::FilterHealth health;
+    CHECK(update.apply(P, H, innovation, variance, available, dx, health) == 0);
+    CHECK(health.notPositiveDefinite == 1);
+    CHECK(health.updates == 0);
+    CHECK(dx.isZero(0.0));
+    CHECK(P.cwiseEqual(before).count() == before.size() - 2);  // the two NaN compare unequal to themselves
+  }
+}
