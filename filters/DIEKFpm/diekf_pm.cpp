@@ -190,7 +190,7 @@ void DiekfPm::step(const Measurement& measurement) {
     S.noalias() = HP * H.transpose();
     S.diagonal() += cov_.head(rows);
     Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(S);
-    if (llt.info() != Eigen::Success) {
+    if (llt.info() != Eigen::Success || !llt.matrixLLT().allFinite()) {  // (LLT passes a NaN)
       ++health_.notPositiveDefinite;
       haveGain = false;  // no consistent gain for the covariance: keep P⁻
       break;

@@ -162,7 +162,7 @@ void Sckf::step(const Measurement& measurement) {
       S_.noalias() = DP_ * D_.transpose();
       S_ += xi_;
       Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(S_);
-      if (llt.info() != Eigen::Success) {
+      if (llt.info() != Eigen::Success || !llt.matrixLLT().allFinite()) {  // (LLT passes a NaN)
         ++health_.notPositiveDefinite;
         break;
       }

@@ -266,7 +266,7 @@ void Ukf::update(const Measurement& measurement) {
   auto Pxy = Pxy_.leftCols(k);
   Pxy.noalias() = weighted_ * dY.transpose();
   Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(Pyy);
-  if (llt.info() != Eigen::Success) {
+  if (llt.info() != Eigen::Success || !llt.matrixLLT().allFinite()) {  // (LLT passes a NaN)
     ++health_.notPositiveDefinite;
     return;
   }
