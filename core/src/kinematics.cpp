@@ -9,6 +9,15 @@
 #include "sparse_lu.hpp"
 
 namespace mbobs {
+namespace {
+// ‖Φ(q) − b‖₂, leaving Φ(q) − b in phi (for Kinematics::newtonStep). A free function so that it
+// inlines: the exported members of Kinematics are called through the PLT.
+inline double residualNorm(const Model& model, ConstVectorRef q, const Eigen::VectorXd& b, Eigen::VectorXd& phi) {
+  model.constraints(q, phi);
+  phi -= b;
+  return phi.norm();
+}
+}  // namespace
 
 struct Kinematics::Factorization {
   explicit Factorization(Eigen::Index m) : lu(m) {}
@@ -222,24 +231,23 @@ void Kinematics::factorizeAt(ConstVectorRef q) {
   factorize();
 }
 
+void Kinematics::newtonStep(VectorRef q) {
+  rhs_ = -phi_;
+  solveDependent(rhs_, delta_);
+  scatterAdd(delta_, model_.dependentIndices(), q);
+}
+
 PositionSolveReport Kinematics::newtonPosition(VectorRef q, double tolerance, int maxIterations,
                                                bool refactorize) {
-  const auto& dep = model_.dependentIndices();
   PositionSolveReport report;
-  model_.constraints(q, phi_);
-  phi_ -= b_;
-  report.residualNorm = phi_.norm();
+  report.residualNorm = residualNorm(model_, q, b_, phi_);
   while (!(report.residualNorm <= tolerance) && report.iterations < maxIterations) {
     if (refactorize) {
       evaluateJacobian(q);
       factorize();
     }
-    rhs_ = -phi_;
-    solveDependent(rhs_, delta_);
-    scatterAdd(delta_, dep, q);
-    model_.constraints(q, phi_);
-    phi_ -= b_;
-    report.residualNorm = phi_.norm();
+    newtonStep(q);
+    report.residualNorm = residualNorm(model_, q, b_, phi_);
     ++report.iterations;
   }
   report.converged = report.residualNorm <= tolerance;
@@ -260,14 +268,9 @@ PositionSolveReport Kinematics::projectPosition(VectorRef q, double tolerance, i
 }
 
 double Kinematics::projectPositionOnce(VectorRef q, double tolerance) {
-  model_.constraints(q, phi_);
-  phi_ -= b_;
-  const double residualNorm = phi_.norm();
-  if (residualNorm <= tolerance) return residualNorm;
-  rhs_ = -phi_;
-  solveDependent(rhs_, delta_);
-  scatterAdd(delta_, model_.dependentIndices(), q);
-  return residualNorm;
+  const double before = residualNorm(model_, q, b_, phi_);
+  if (!(before <= tolerance)) newtonStep(q);
+  return before;
 }
 
 void Kinematics::solveVelocity(ConstVectorRef zp, VectorRef qp) {

@@ -14,8 +14,31 @@ namespace {
 // in arithmetic.
 constexpr Eigen::Index kPlainCholeskyLimit = 32;
 // Batch updates of up to this many readings on such states run as plain loops too (the
-// five-bar's two gyroscopes, the vehicle's four Hall sensors and GPS).
+// five-bar's two gyroscopes; the vehicle configs update sequentially).
 constexpr int kPlainBatchReadings = 8;
+
+// Unblocked Cholesky of the lower triangle of a (n×n, what LLT reads) into l (which may be a),
+// column by column;
+// N > 0 fixes n at compile time (the loops unroll: the linkages' 2 and 4 states), N = 0 reads it
+// at run time. A NaN or Inf anywhere in the triangle reaches a later pivot as NaN or ±Inf, which
+// the pivot test refuses.
+template <int N>
+bool choleskyAccepts(const double* a, double* l, Eigen::Index runtimeSize) {
+  const Eigen::Index n = N > 0 ? N : runtimeSize;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double pivot = a[j * n + j];
+    for (Eigen::Index k = 0; k < j; ++k) pivot -= l[k * n + j] * l[k * n + j];
+    if (!(pivot > 0.0 && pivot < std::numeric_limits<double>::infinity())) return false;
+    const double diagonal = std::sqrt(pivot);
+    l[j * n + j] = diagonal;
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      double value = a[j * n + i];
+      for (Eigen::Index k = 0; k < j; ++k) value -= l[k * n + i] * l[k * n + j];
+      l[j * n + i] = value / diagonal;
+    }
+  }
+  return true;
+}
 }  // namespace
 
 KalmanUpdate::KalmanUpdate(int stateSize, int channels)
@@ -115,10 +138,11 @@ namespace {
 // The batch formulas on K readings (compile-time, so that the loops over readings unroll: with
 // a run-time count of 2 they spend more in vector prologues than in arithmetic), column-major
 // storage with leading dimension ld: h (K×n rows of H), p (n×n), and the outputs hp = H P,
-// kt = S⁻¹ H P (K×n each), s = L (K×K, S = L Lᵀ). Returns false if S is not positive definite.
+// kt = S⁻¹ H P (K×n each). Returns false, before touching P and δx, if S is not positive
+// definite.
 template <int K>
 bool plainBatchKernel(Eigen::Index n, Eigen::Index ld, const double* h, const double* rn, const double* nu,
-                      double* p, double* hp, double* kt, double* s, double* dx, double& nis) {
+                      double* p, double* hp, double* kt, double* dx, double& nis) {
   // HP = H P.
   for (Eigen::Index j = 0; j < n; ++j) {
     double target[K] = {};
@@ -130,36 +154,24 @@ bool plainBatchKernel(Eigen::Index n, Eigen::Index ld, const double* h, const do
     }
     for (int a = 0; a < K; ++a) hp[j * ld + a] = target[a];
   }
-  // S = HP Hᵀ + Rn, then L Lᵀ = S in place (lower triangle).
-  double S[K][K] = {};  // S[b][a]: column b, row a ≥ b
+  // S = HP Hᵀ + Rn (its lower triangle, column-major K×K), then L Lᵀ = S in place.
+  double L[K * K] = {};
   for (Eigen::Index j = 0; j < n; ++j) {
     const double* hpColumn = hp + j * ld;
     const double* hColumn = h + j * ld;
     for (int b = 0; b < K; ++b)
-      for (int a = b; a < K; ++a) S[b][a] += hpColumn[a] * hColumn[b];
+      for (int a = b; a < K; ++a) L[b * K + a] += hpColumn[a] * hColumn[b];
   }
-  for (int a = 0; a < K; ++a) S[a][a] += rn[a];
-  for (int j = 0; j < K; ++j) {
-    double pivot = S[j][j];
-    for (int c = 0; c < j; ++c) pivot -= S[c][j] * S[c][j];
-    if (!(pivot > 0.0 && pivot < std::numeric_limits<double>::infinity())) return false;
-    S[j][j] = std::sqrt(pivot);
-    for (int i = j + 1; i < K; ++i) {
-      double value = S[j][i];
-      for (int c = 0; c < j; ++c) value -= S[c][i] * S[c][j];
-      S[j][i] = value / S[j][j];
-    }
-  }
-  for (int b = 0; b < K; ++b)
-    for (int a = b; a < K; ++a) s[b * ld + a] = S[b][a];
+  for (int a = 0; a < K; ++a) L[a * K + a] += rn[a];
+  if (!choleskyAccepts<K>(L, L, K)) return false;
   // νᵀ S⁻¹ ν = |L⁻¹ ν|².
   nis = 0.0;
   {
     double w[K];
     for (int a = 0; a < K; ++a) {
       double value = nu[a];
-      for (int c = 0; c < a; ++c) value -= S[c][a] * w[c];
-      w[a] = value / S[a][a];
+      for (int c = 0; c < a; ++c) value -= L[c * K + a] * w[c];
+      w[a] = value / L[a * K + a];
       nis += w[a] * w[a];
     }
   }
@@ -168,13 +180,13 @@ bool plainBatchKernel(Eigen::Index n, Eigen::Index ld, const double* h, const do
     double x[K];
     for (int a = 0; a < K; ++a) {
       double value = hp[j * ld + a];
-      for (int c = 0; c < a; ++c) value -= S[c][a] * x[c];
-      x[a] = value / S[a][a];
+      for (int c = 0; c < a; ++c) value -= L[c * K + a] * x[c];
+      x[a] = value / L[a * K + a];
     }
     for (int a = K - 1; a >= 0; --a) {
       double value = x[a];
-      for (int c = a + 1; c < K; ++c) value -= S[a][c] * x[c];
-      x[a] = value / S[a][a];
+      for (int c = a + 1; c < K; ++c) value -= L[a * K + c] * x[c];
+      x[a] = value / L[a * K + a];
     }
     double correction = 0.0;
     for (int a = 0; a < K; ++a) {
@@ -183,7 +195,7 @@ bool plainBatchKernel(Eigen::Index n, Eigen::Index ld, const double* h, const do
     }
     dx[j] = correction;
   }
-  // P ← P − Kᵀᵀ HP.
+  // P ← P − K HP.
   for (Eigen::Index j = 0; j < n; ++j) {
     double* column = p + j * n;
     const double* hpColumn = hp + j * ld;
@@ -204,7 +216,7 @@ int KalmanUpdate::plainBatch(Eigen::MatrixXd& P, int k, Eigen::VectorXd& dx, Fil
   bool positive = false;
   auto run = [&]<int K>() {
     positive = plainBatchKernel<K>(n, ld, H_.data(), rn_.data(), nu_.data(), P.data(), HP_.data(), Kt_.data(),
-                                   S_.data(), dx.data(), nis);
+                                   dx.data(), nis);
   };
   switch (k) {
     case 2: run.template operator()<2>(); break;
@@ -305,29 +317,6 @@ void symmetrize(Eigen::MatrixXd& P) {
     for (Eigen::Index j = i + 1; j < P.cols(); ++j) P(i, j) = P(j, i) = 0.5 * (P(i, j) + P(j, i));
 }
 
-namespace {
-// Unblocked Cholesky of the lower triangle of a (n×n, what LLT reads) into l, column by column;
-// N > 0 fixes n at compile time (the loops unroll: the linkages' 2 and 4 states), N = 0 reads it
-// at run time. A NaN or Inf anywhere in the triangle reaches a later pivot as NaN or ±Inf, which
-// the pivot test refuses.
-template <int N>
-bool choleskyAccepts(const double* a, double* l, Eigen::Index runtimeSize) {
-  const Eigen::Index n = N > 0 ? N : runtimeSize;
-  for (Eigen::Index j = 0; j < n; ++j) {
-    double pivot = a[j * n + j];
-    for (Eigen::Index k = 0; k < j; ++k) pivot -= l[k * n + j] * l[k * n + j];
-    if (!(pivot > 0.0 && pivot < std::numeric_limits<double>::infinity())) return false;
-    const double diagonal = std::sqrt(pivot);
-    l[j * n + j] = diagonal;
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      double value = a[j * n + i];
-      for (Eigen::Index k = 0; k < j; ++k) value -= l[k * n + i] * l[k * n + j];
-      l[j * n + i] = value / diagonal;
-    }
-  }
-  return true;
-}
-}  // namespace
 
 bool isPositiveDefinite(const Eigen::MatrixXd& P, Eigen::MatrixXd& scratch) {
   const Eigen::Index n = P.rows();

@@ -438,7 +438,8 @@ void ErrorEkf::step(const Measurement& measurement) {
                             (!quasiStaticColumns_.empty() && !haveQuasiStatic_));
     if (linearise || refresh) {
       // Φq as ALI3-P left it (its last iterate, within its tolerance of q) where it keeps one:
-      // the linkages' dense path, where evaluating it again was a sixth of the filter's work.
+      // the linkages' dense path (on the four-bar 330 instructions of about 6 k of the
+      // filter's own work a step, on the five-bar 580 of about 12 k).
       const Eigen::MatrixXd* constraintJacobian = stepper_->lastConstraintJacobian();
       if (accelerationSensors_)
         derivatives_->compute(state_.q, state_.qp, state_.qpp, state_.t, constraintJacobian);
@@ -469,19 +470,25 @@ void ErrorEkf::step(const Measurement& measurement) {
         }
       }
     }
-    Hfull_ = Hlinear_;
-    if (heading_.active()) heading_.addToJacobian(Hfull_, f, state_, ind);
+    // H of every DOF: the kept linearisation, plus the heading_velocity terms if any (on a copy,
+    // so that the kept rows stay without them).
+    const Eigen::MatrixXd* full = &Hlinear_;
+    if (heading_.active()) {
+      Hfull_ = Hlinear_;
+      heading_.addToJacobian(Hfull_, f, state_, ind);
+      full = &Hfull_;
+    }
     if (subset_) {
       const int e = static_cast<int>(estimated_.size());
       for (int k = 0; k < e; ++k) {
         const int j = estimated_[static_cast<std::size_t>(k)];
-        H_.col(k) = Hfull_.col(j);
-        H_.col(e + k) = Hfull_.col(f + j);
+        H_.col(k) = full->col(j);
+        H_.col(e + k) = full->col(f + j);
       }
     }
     if (timing) lap(mark, phases_.jacobians);
     sensors_->innovation(measurement.values, predicted_, innovation_);
-    update_->apply(P_, subset_ ? H_ : Hfull_, innovation_, variance_, measurement.available, dx_, health_);
+    update_->apply(P_, subset_ ? H_ : *full, innovation_, variance_, measurement.available, dx_, health_);
   }
   // δx of every DOF (zero for the excluded ones).
   if (subset_) {
@@ -514,7 +521,7 @@ void ErrorEkf::step(const Measurement& measurement) {
       // q = q_MB + R δz violates Φ = 0 at second order in δz; a Newton step on the dependent
       // coordinates with Φd(q_MB), O(δz) away from Φd(q), leaves O(δz³), so the next ALI3-P
       // step starts (nearly) on the manifold as the bare simulation does: its first iteration
-      // no longer has to restore the constraints. Two constraint evaluations and one solve.
+      // no longer has to restore the constraints. One constraint evaluation and one solve.
       addProduct(derivatives_->R(), dxFull_.data(), state_.q);
       // (Not converged to the tolerance in one step is the normal case, not a health event.)
       derivatives_->kinematics().projectPositionOnce(state_.q, kProjectionTolerance);

@@ -50,11 +50,7 @@ void Gyroscope::jacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qp
   checkStateSizes(name_, n_, q, qp, qpp);
   checkJacobianShapes(name_, 1, n_, hq, hqp, hqpp);
   const Eigen::Vector2d d = segment_.difference(q);
-  const double L2 = checkedSquaredLength(d, name_);
-  const Eigen::Vector2d w = segment_.differenceRate(qp);
-  zeroJacobians(hq, hqp, hqpp);
-  segment_.scatter(rotationRateGradientD(d, w, L2), hq);
-  segment_.scatter(rotationRateGradientW(d, L2), hqp);
+  writeJacobians(d, segment_.differenceRate(qp), checkedSquaredLength(d, name_), hq, hqp, hqpp);
 }
 
 void Gyroscope::measureWithJacobians(ConstVectorRef q, ConstVectorRef qp, ConstVectorRef qpp, VectorRef y,
@@ -67,6 +63,11 @@ void Gyroscope::measureWithJacobians(ConstVectorRef q, ConstVectorRef qp, ConstV
   const double L2 = checkedSquaredLength(d, name_);
   const Eigen::Vector2d w = segment_.differenceRate(qp);
   y[0] = rotationRate(d, w, L2);
+  writeJacobians(d, w, L2, hq, hqp, hqpp);
+}
+
+void Gyroscope::writeJacobians(const Eigen::Vector2d& d, const Eigen::Vector2d& w, double L2, MatrixRef hq,
+                               MatrixRef hqp, MatrixRef hqpp) const {
   zeroJacobians(hq, hqp, hqpp);
   segment_.scatter(rotationRateGradientD(d, w, L2), hq);
   segment_.scatter(rotationRateGradientW(d, L2), hqp);

@@ -37,6 +37,9 @@ private:
   struct Setup;
   static Setup readSetup(const Model& model, const nlohmann::json& parameters);
   explicit Gyroscope(Setup setup);
+  // ∂ω/∂q and ∂ω/∂q̇ from the segment d, its rate w and L2 = |d|² (∂ω/∂q̈ = 0).
+  void writeJacobians(const Eigen::Vector2d& d, const Eigen::Vector2d& w, double L2, MatrixRef hq,
+                      MatrixRef hqp, MatrixRef hqpp) const;
 
   std::string name_;
   PlanarSegment segment_;

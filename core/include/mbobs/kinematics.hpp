@@ -108,6 +108,8 @@ private:
   /// Newton on the dependent coordinates until ‖Φ − b‖₂ ≤ tolerance; Φd re-evaluated and
   /// refactorized at every iterate, or the current factorization kept (modified Newton).
   PositionSolveReport newtonPosition(VectorRef q, double tolerance, int maxIterations, bool refactorize);
+  /// The dependent entries of q move by −Φd⁻¹ phi_ (Φ(q) − b; the current factorization).
+  void newtonStep(VectorRef q);
   void factorize();
   void evaluateJacobian(ConstVectorRef q);
   void computeR();  ///< R from the current factorization
