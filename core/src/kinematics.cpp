@@ -219,8 +219,8 @@ void Kinematics::computeR() {
   for (int i = 0; i < f; ++i) {
     double* column = R_.data() + i * n;
     const double* solved = block + i * m;
-    for (std::size_t k = 0; k < dep.size(); ++k) column[dep[k]] = solved[k];
-    for (const int k : ind) column[k] = 0.0;
+    scatter(solved, dep, column);
+    fill(ind, 0.0, column);
     column[ind[static_cast<std::size_t>(i)]] = 1.0;
   }
 }
@@ -323,8 +323,8 @@ void Kinematics::applySToColumns(ConstMatrixRef c, MatrixRef out) {
     solveDependentColumns(block, count);
     for (Eigen::Index j = 0; j < count; ++j) {
       double* column = out.data() + (start + j) * out.outerStride();
-      for (std::size_t k = 0; k < dep.size(); ++k) column[dep[k]] = block[j * m + static_cast<Eigen::Index>(k)];
-      for (const int k : model_.independentIndices()) column[k] = 0.0;
+      scatter(block + j * m, dep, column);
+      fill(model_.independentIndices(), 0.0, column);
     }
   }
 }

@@ -81,6 +81,12 @@ void solveTransposedKernel(const double* a, const int* interchange, int runtimeS
   for (int k = n - 1; k >= 0; --k) std::swap(v[k], v[interchange[k]]);
 }
 
+// The smallest |U_kk| above the tolerance relative to the largest; NaN fails both comparisons,
+// so a NaN pivot is refused too.
+inline bool pivotsAccepted(double smallest, double largest, double relativePivotTolerance) {
+  return smallest > relativePivotTolerance * largest && std::isfinite(largest);
+}
+
 // Calls kernel.template operator()<N>() for the compile-time N equal to n (1 … 8), else <0>.
 template <typename Kernel>
 void dispatch(int n, Kernel&& kernel) {
@@ -127,10 +133,15 @@ bool LuFactorization::factorize(ConstMatrixRef A, double relativePivotTolerance)
         poison += 0.0 * value;
       }
     if (!(poison == 0.0)) return false;
-    dispatch(n_, [&]<int N>() { factorizeKernel<N>(a, interchange_.data(), n_, smallest, largest); });
+    return factorizeCopy(relativePivotTolerance);
   }
-  // NaN fails both comparisons, so a NaN pivot is refused too.
-  return smallest > relativePivotTolerance * largest && std::isfinite(largest);
+  return pivotsAccepted(smallest, largest, relativePivotTolerance);
+}
+
+bool LuFactorization::factorizeCopy(double relativePivotTolerance) {
+  double smallest = 0.0, largest = 0.0;
+  dispatch(n_, [&]<int N>() { factorizeKernel<N>(lu_.data(), interchange_.data(), n_, smallest, largest); });
+  return pivotsAccepted(smallest, largest, relativePivotTolerance);
 }
 
 bool LuFactorization::factorizeColumns(const double* source, Eigen::Index leadingDimension,
@@ -153,9 +164,7 @@ bool LuFactorization::factorizeColumns(const double* source, Eigen::Index leadin
     }
   }
   if (!(poison == 0.0)) return false;
-  double smallest = 0.0, largest = 0.0;
-  dispatch(n_, [&]<int N>() { factorizeKernel<N>(a, interchange_.data(), n_, smallest, largest); });
-  return smallest > relativePivotTolerance * largest && std::isfinite(largest);
+  return factorizeCopy(relativePivotTolerance);
 }
 
 void LuFactorization::solveColumnsInPlace(double* B, Eigen::Index leadingDimension, Eigen::Index count) const {

@@ -42,6 +42,8 @@ public:
   void solveTransposedInPlace(VectorRef x) const;
 
 private:
+  /// Small n: factorizes lu_, which holds A (finite), in place.
+  bool factorizeCopy(double relativePivotTolerance);
   int n_;
   Eigen::MatrixXd lu_;             // small n: L (unit, below the diagonal) and U
   std::vector<int> interchange_;   // small n: row k was swapped with row interchange_[k] ≥ k

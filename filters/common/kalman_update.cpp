@@ -317,7 +317,6 @@ void symmetrize(Eigen::MatrixXd& P) {
     for (Eigen::Index j = i + 1; j < P.cols(); ++j) P(i, j) = P(j, i) = 0.5 * (P(i, j) + P(j, i));
 }
 
-
 bool isPositiveDefinite(const Eigen::MatrixXd& P, Eigen::MatrixXd& scratch) {
   const Eigen::Index n = P.rows();
   if (scratch.rows() != n || scratch.cols() != n) scratch.resize(n, n);
