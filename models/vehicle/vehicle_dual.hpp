@@ -6,22 +6,41 @@
 /// Plain values on the stack: no allocation, thread-safe. Internal to the vehicle model.
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <type_traits>
 
 namespace mbobs::vehicle::detail {
 
+/// Two derivatives a lane. The derivative loops are written on lanes, not on doubles, so they run
+/// two-wide at any optimization level: GCC's -O2 vectorizer left the double loops of a Dual<19>
+/// scalar, and the vehicle's step took twice its -O3 time in -O2 builds (RelWithDebInfo,
+/// distribution flags). Sixteen bytes is SSE2 on x86-64 and NEON on AArch64: no flag changes the ABI.
+using Lanes = double __attribute__((vector_size(16)));
+constexpr int kLaneWidth = 2;
+// -O2 does not unroll a loop of ten lanes, -O3 does; unrolled, the two run at the same speed.
+#define MBOBS_DUAL_LANES _Pragma("GCC unroll 16")
+
 template <int N>
 struct Dual {
-  double v = 0.0;
-  std::array<double, N> d{};
+  /// N derivatives in lanes; the last lane's unused slot stays zero (every operation maps zero
+  /// derivatives to zero).
+  static constexpr std::size_t kLanes = (static_cast<std::size_t>(N) + kLaneWidth - 1) / kLaneWidth;
+  double v;
+  std::array<Lanes, kLanes> d;
 
-  Dual() = default;
-  Dual(double value) : v(value) {}  // NOLINT(google-explicit-constructor): constants mix freely
+  Dual() : v(0.0), d{} {}
+  Dual(double value) : v(value), d{} {}  // NOLINT(google-explicit-constructor): constants mix freely
+  /// A value whose derivative lanes are left unwritten, for the operations below that write every
+  /// lane: zeroing them first costs a memset a temporary at -O2, where it is not optimized away.
+  struct Unset {};
+  Dual(double value, Unset) : v(value) {}  // NOLINT(cppcoreguidelines-pro-type-member-init)
   static Dual variable(double value, int i) {
     Dual out(value);
-    out.d[static_cast<std::size_t>(i)] = 1.0;
+    out.d[static_cast<std::size_t>(i / kLaneWidth)][i % kLaneWidth] = 1.0;
     return out;
   }
+  /// ∂/∂(input i), 0 ≤ i < N.
+  double derivative(int i) const { return d[static_cast<std::size_t>(i / kLaneWidth)][i % kLaneWidth]; }
 };
 
 template <class T>
@@ -44,20 +63,20 @@ inline Dual<N> variation(const Dual<N>& x) {
 
 template <int N>
 inline Dual<N> chain(const Dual<N>& a, double v, double slope) {
-  Dual<N> r(v);
-  for (int i = 0; i < N; ++i) r.d[static_cast<std::size_t>(i)] = slope * a.d[static_cast<std::size_t>(i)];
+  Dual<N> r(v, typename Dual<N>::Unset{});
+  MBOBS_DUAL_LANES for (std::size_t k = 0; k < Dual<N>::kLanes; ++k) r.d[k] = slope * a.d[k];
   return r;
 }
 template <int N>
 inline Dual<N> operator+(const Dual<N>& a, const Dual<N>& b) {
-  Dual<N> r(a.v + b.v);
-  for (std::size_t i = 0; i < N; ++i) r.d[i] = a.d[i] + b.d[i];
+  Dual<N> r(a.v + b.v, typename Dual<N>::Unset{});
+  MBOBS_DUAL_LANES for (std::size_t k = 0; k < Dual<N>::kLanes; ++k) r.d[k] = a.d[k] + b.d[k];
   return r;
 }
 template <int N>
 inline Dual<N> operator-(const Dual<N>& a, const Dual<N>& b) {
-  Dual<N> r(a.v - b.v);
-  for (std::size_t i = 0; i < N; ++i) r.d[i] = a.d[i] - b.d[i];
+  Dual<N> r(a.v - b.v, typename Dual<N>::Unset{});
+  MBOBS_DUAL_LANES for (std::size_t k = 0; k < Dual<N>::kLanes; ++k) r.d[k] = a.d[k] - b.d[k];
   return r;
 }
 template <int N>
@@ -66,15 +85,15 @@ inline Dual<N> operator-(const Dual<N>& a) {
 }
 template <int N>
 inline Dual<N> operator*(const Dual<N>& a, const Dual<N>& b) {
-  Dual<N> r(a.v * b.v);
-  for (std::size_t i = 0; i < N; ++i) r.d[i] = a.d[i] * b.v + a.v * b.d[i];
+  Dual<N> r(a.v * b.v, typename Dual<N>::Unset{});
+  MBOBS_DUAL_LANES for (std::size_t k = 0; k < Dual<N>::kLanes; ++k) r.d[k] = a.d[k] * b.v + a.v * b.d[k];
   return r;
 }
 template <int N>
 inline Dual<N> operator/(const Dual<N>& a, const Dual<N>& b) {
   const double q = a.v / b.v;
-  Dual<N> r(q);
-  for (std::size_t i = 0; i < N; ++i) r.d[i] = (a.d[i] - q * b.d[i]) / b.v;
+  Dual<N> r(q, typename Dual<N>::Unset{});
+  MBOBS_DUAL_LANES for (std::size_t k = 0; k < Dual<N>::kLanes; ++k) r.d[k] = (a.d[k] - q * b.d[k]) / b.v;
   return r;
 }
 template <int N> inline Dual<N> operator+(const Dual<N>& a, double b) { return chain(a, a.v + b, 1.0); }

@@ -617,10 +617,10 @@ void VehicleModel::addForceJacobians(ConstVectorRef q, ConstVectorRef qp, double
                             &corner.onZ.x,      &corner.onZ.y,      &corner.onZ.z,
                             &corner.onAngle};
     for (int i = 0; i < 10; ++i) {
-      const auto& d = outputs[i]->d;
+      const D& output = *outputs[i];
       const int row = rows[static_cast<std::size_t>(i)];
-      for (int j = 0; j < 9; ++j) addK(row, rows[static_cast<std::size_t>(j)], -d[static_cast<std::size_t>(j)]);
-      for (int j = 0; j < 10; ++j) addC(row, rows[static_cast<std::size_t>(j)], -d[static_cast<std::size_t>(9 + j)]);
+      for (int j = 0; j < 9; ++j) addK(row, rows[static_cast<std::size_t>(j)], -output.derivative(j));
+      for (int j = 0; j < 10; ++j) addC(row, rows[static_cast<std::size_t>(j)], -output.derivative(9 + j));
     }
   }
 }
