@@ -35,15 +35,7 @@ UnscentedWeights unscentedWeights(int dimension, double alpha, double beta, doub
   w.mean0 = w.lambda / c;
   w.covariance0 = w.mean0 + (1.0 - alpha * alpha + beta);
   w.others = 1.0 / (2.0 * c);
-  w.meanOuter = beta - alpha * alpha;
   return w;
-}
-
-void unscentedCovariance(const Eigen::Ref<const Eigen::MatrixXd>& dX, const Eigen::Ref<const Eigen::VectorXd>& shiftX,
-                         const Eigen::Ref<const Eigen::MatrixXd>& dY, const Eigen::Ref<const Eigen::VectorXd>& shiftY,
-                         const UnscentedWeights& weights, Eigen::Ref<Eigen::MatrixXd> out) {
-  out.noalias() = weights.others * dX * dY.transpose();
-  out.noalias() += weights.meanOuter * shiftX * shiftY.transpose();
 }
 
 void Ukf::initialize(const FilterSetup& setup) {
@@ -105,7 +97,9 @@ void Ukf::initialize(const FilterSetup& setup) {
   weights_ = unscentedWeights(L, alpha, beta, kappa);
   const int points = 2 * L + 1;
   wm_ = Eigen::VectorXd::Constant(points, weights_.others);
-  wm_[0] = weights_.mean0;  // multiplies D₀ = E₀ = 0: the outer weights alone set the means
+  wc_ = wm_;
+  wm_[0] = weights_.mean0;
+  wc_[0] = weights_.covariance0;
 
   state_ = setup.initial;
   resetPerPoint_ = integrator == "ali3p";
@@ -133,9 +127,11 @@ void Ukf::initialize(const FilterSetup& setup) {
   sigma_.resize(L, points);
   propagated_.resize(L, points);
   dev_.resize(L, points);
+  weighted_.resize(L, points);
   measured_.resize(p, points);
   measuredDev_.resize(p, points);
   dY_.resize(p, points);
+  dYw_.resize(p, points);
   Pyy_.resize(p, p);
   Pxy_.resize(L, p);
   Kt_.resize(p, L);
@@ -146,9 +142,6 @@ void Ukf::initialize(const FilterSetup& setup) {
   nu_.resize(p);
   rn_.resize(p);
   dx_.resize(L);
-  shiftX_.resize(L);
-  shiftY_.resize(p);
-  shiftYApplied_.resize(p);
   variance_ = setup.measurementStd.array().square();
   applied_ = 0;
   lastCheckFailed_ = false;
@@ -223,11 +216,13 @@ void Ukf::propagateSigmaPoints() {
     if (!report.converged) ++health_.nonConvergedIterations;
     independentState(s, ind, propagated_.col(j));
   }
-  // X⁻ = X₀ + μ_x, P⁻ = w Σ D_j D_jᵀ + (β − α²) μ_x μ_xᵀ + Q_d (the header: no cancellation).
+  // X⁻ = X₀ + Σ w_m (X_j − X₀); P⁻ = Σ w_c (X_j − X⁻)(X_j − X⁻)ᵀ + Q_d.
   dev_ = propagated_.colwise() - propagated_.col(0);
-  shiftX_.noalias() = dev_ * wm_;
-  x_ = propagated_.col(0) + shiftX_;
-  unscentedCovariance(dev_, shiftX_, dev_, shiftX_, weights_, P_);
+  x_.noalias() = dev_ * wm_;
+  x_ += propagated_.col(0);
+  dev_ = propagated_.colwise() - x_;
+  weighted_.noalias() = dev_ * wc_.asDiagonal();
+  P_.noalias() = weighted_ * dev_.transpose();
   P_ += Qd_;
   symmetrize(P_);
 }
@@ -238,12 +233,14 @@ void Ukf::update(const Measurement& measurement) {
     const State& s = points_[static_cast<std::size_t>(j)];
     sensors_->measure(s.q, s.qp, s.qpp, measured_.col(j));
   }
-  // E_j through the sensors' own innovation, so that angle channels (a GPS course) are averaged
-  // and differenced on the circle, not across the ±π cut.
+  // Deviations through the sensors' own innovation, so that angle channels (a GPS course) are
+  // averaged and differenced on the circle, not across the ±π cut.
   for (Eigen::Index j = 0; j < measured_.cols(); ++j)
     sensors_->innovation(measured_.col(j), measured_.col(0), measuredDev_.col(j));
-  shiftY_.noalias() = measuredDev_ * wm_;
-  meanY_ = measured_.col(0) + shiftY_;
+  meanY_.noalias() = measuredDev_ * wm_;
+  meanY_ += measured_.col(0);
+  for (Eigen::Index j = 0; j < measured_.cols(); ++j)
+    sensors_->innovation(measured_.col(j), meanY_, measuredDev_.col(j));
   sensors_->innovation(measurement.values, meanY_, fullInnovation_);
   // Gather the channels with a finite reading.
   Eigen::Index k = 0;
@@ -255,19 +252,19 @@ void Ukf::update(const Measurement& measurement) {
       continue;
     }
     dY_.row(k) = measuredDev_.row(c);
-    shiftYApplied_[k] = shiftY_[c];
     nu_[k] = nu;
     rn_[k] = variance_[c];
     ++k;
   }
   if (k == 0) return;
   auto dY = dY_.topRows(k);
-  const auto shiftY = shiftYApplied_.head(k);
+  auto dYw = dYw_.topRows(k);
+  dYw.noalias() = dY * wc_.asDiagonal();
   Eigen::Ref<Eigen::MatrixXd> Pyy = Pyy_.topLeftCorner(k, k);
-  unscentedCovariance(dY, shiftY, dY, shiftY, weights_, Pyy);
+  Pyy.noalias() = dYw * dY.transpose();
   Pyy.diagonal() += rn_.head(k);
   auto Pxy = Pxy_.leftCols(k);
-  unscentedCovariance(dev_, shiftX_, dY, shiftY, weights_, Pxy);
+  Pxy.noalias() = weighted_ * dY.transpose();
   Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(Pyy);
   if (llt.info() != Eigen::Success || !llt.matrixLLT().allFinite()) {  // (LLT passes a NaN)
     ++health_.notPositiveDefinite;

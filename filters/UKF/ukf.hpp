@@ -23,14 +23,8 @@
 ///     accelerations (the UKF's own formulation).
 /// Rn = diag(measurementStd²) (κσ, element-wise).
 ///
-/// Means and covariances are evaluated on the deviations from the central point, D_j = X_j − X₀
-/// and E_j = Y_j − Y₀ (D₀ = E₀ = 0), with μ_x = Σ w_m D_j and μ_y = Σ w_m E_j: X⁻ = X₀ + μ_x,
-/// P⁻ = w Σ D_j D_jᵀ + (β − α²) μ_x μ_xᵀ + Q_d, P_yy = w Σ E_j E_jᵀ + (β − α²) μ_y μ_yᵀ + Rn,
-/// P_xy = w Σ D_j E_jᵀ + (β − α²) μ_x μ_yᵀ (w = 1/(2c), the weight of the 2L outer points).
-/// Algebraically the reference's sums above; but with α = 1e-3 those sums add w_c0 ≈ −10⁶ times
-/// (X₀ − X⁻)(X₀ − X⁻)ᵀ to the outer points' +10⁶ times as much, an error of about
-/// 10⁶·ε·|X⁻ − X₀|² that swamps the small eigenvalues of an ill-conditioned P
-/// (tests/filters/ukf_test.cpp). Here P⁻ is a sum of positive semidefinite terms (β ≥ α²).
+/// Weighted means are evaluated as X₀ + Σ_{j≥1} w_m (X_j − X₀), algebraically the reference's
+/// Σ w_m X_j (the weights sum to 1) but without summing terms of size 10⁶·|X| that cancel.
 ///
 /// Non-positive-definite covariance (reference: an error when any eigenvalue of P is ≤ 1e-12,
 /// spec §9 #30): at the start of each step P − min_eigenvalue·I is tested with a Cholesky
@@ -78,17 +72,8 @@ struct UnscentedWeights {
   double mean0 = 0.0;
   double covariance0 = 0.0;
   double others = 0.0;
-  double meanOuter = 0.0;  ///< β − α²: the weight of μμᵀ in the covariances on deviations from X₀
 };
 UnscentedWeights unscentedWeights(int dimension, double alpha, double beta, double kappa);
-
-/// out = w·Σⱼ dXⱼ dYⱼᵀ + (β − α²)·μ_X μ_Yᵀ, the weighted cross-covariance of two sets of 2L + 1
-/// points from their deviations from the central point (dX: a × (2L + 1), dY: b × (2L + 1), first
-/// columns zero; μ = Σ w_m dXⱼ; out: a × b, written without allocating). Equal to the textbook
-/// Σ w_c (Xⱼ − X̄)(Yⱼ − Ȳ)ᵀ, without its cancellation (the Ukf comment above).
-void unscentedCovariance(const Eigen::Ref<const Eigen::MatrixXd>& dX, const Eigen::Ref<const Eigen::VectorXd>& shiftX,
-                         const Eigen::Ref<const Eigen::MatrixXd>& dY, const Eigen::Ref<const Eigen::VectorXd>& shiftY,
-                         const UnscentedWeights& weights, Eigen::Ref<Eigen::MatrixXd> out);
 
 class Ukf final : public Filter {
 public:
@@ -122,12 +107,11 @@ private:
   bool resetPerPoint_ = false;  // "integrator": "ali3p": stepper_ reset before each point's step
   std::unique_ptr<Kinematics> kinematics_;
   Eigen::MatrixXd P_, Qd_, chol_, scratch_;
-  Eigen::MatrixXd sigma_, propagated_, dev_;               // L × (2L + 1): X_j, D_j
-  Eigen::MatrixXd measured_, measuredDev_;                  // p × (2L + 1): Y_j, E_j
-  Eigen::MatrixXd dY_;                                      // p × (2L + 1), first k rows used
+  Eigen::MatrixXd sigma_, propagated_, dev_, weighted_;     // L × (2L + 1)
+  Eigen::MatrixXd measured_, measuredDev_;                  // p × (2L + 1)
+  Eigen::MatrixXd dY_, dYw_;                                // p × (2L + 1), first k rows used
   Eigen::MatrixXd Pyy_, Pxy_, Kt_;                          // p×p, L×p, p×L
-  Eigen::VectorXd wm_, x_, meanY_, fullInnovation_, whitened_, nu_, rn_, variance_, dx_;
-  Eigen::VectorXd shiftX_, shiftY_, shiftYApplied_;  // μ_x (L), μ_y (p), μ_y of the applied channels
+  Eigen::VectorXd wm_, wc_, x_, meanY_, fullInnovation_, whitened_, nu_, rn_, variance_, dx_;
   Eigen::Index applied_ = 0;
   double nis_ = std::numeric_limits<double>::quiet_NaN();
   bool lastCheckFailed_ = false;

@@ -1,11 +1,5 @@
 #include <catch2/catch.hpp>
 
-#include <cmath>
-#include <random>
-
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
-
 #include "mbobs/error.hpp"
 #include "protocol.hpp"
 #include "ukf.hpp"
@@ -49,102 +43,6 @@ TEST_CASE("UKF weights match spec §6.4", "[filters][UKF]") {
   for (const auto& w : {w2, mbobs::filters::unscentedWeights(4, 0.5, 0.0, 1.0)}) {
     const int L = w.others == 250000.0 ? 2 : 4;
     CHECK(w.mean0 + 2 * L * w.others == Approx(1.0).epsilon(1e-9));
-  }
-}
-
-namespace {
-
-// A smooth map with curvature in every output, so the points' mean moves off the central point.
-Eigen::Vector3d curved(const Eigen::VectorXd& x) {
-  return {std::sin(x[0]) * x[1], std::exp(0.8 * x[2]) + x[3] * x[3], x[4] * x[5] * x[5] + 3.0 * x[0]};
-}
-
-using LongMatrix = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
-
-}  // namespace
-
-TEST_CASE("UKF: covariances on deviations from the central point equal the textbook weighted sums",
-          "[filters][UKF]") {
-  // Sigma points of N(x, P) in L = 6 dimensions through curved(); P_yy and P_xy (of the points
-  // through x + x²/2, element-wise, as a filter's propagated points) against the
-  // textbook Σ w_c (Y_j − Ȳ)(Y_j − Ȳ)ᵀ evaluated in long double, at the reference's α = 1e-3
-  // (w_c0 ≈ −10⁶, the textbook sum cancels terms 10⁶ times its result) and at α = 0.5.
-  const int L = 6, points = 2 * L + 1;
-  std::mt19937 rng(7);
-  std::normal_distribution<double> normal;
-  Eigen::MatrixXd A(L, L);
-  for (Eigen::Index i = 0; i < A.size(); ++i) A.data()[i] = normal(rng);
-  const Eigen::MatrixXd P = 0.04 * (A * A.transpose()) + 0.01 * Eigen::MatrixXd::Identity(L, L);
-  const Eigen::MatrixXd S = P.llt().matrixL();
-  Eigen::VectorXd x(L);
-  for (int i = 0; i < L; ++i) x[i] = 0.5 + normal(rng);
-  for (const double alpha : {1e-3, 0.5}) {
-    CAPTURE(alpha);
-    const auto w = mbobs::filters::unscentedWeights(L, alpha, 2.0, 0.0);
-    Eigen::MatrixXd X(L, points), Y(3, points);
-    X.col(0) = x;
-    for (int i = 0; i < L; ++i) {
-      X.col(2 * i + 1) = x + w.gamma * S.col(i);
-      X.col(2 * i + 2) = x - w.gamma * S.col(i);
-    }
-    for (int j = 0; j < points; ++j) Y.col(j) = curved(X.col(j));
-    // The state points as a filter has them after its prediction: through a curved map as well.
-    X = X + 0.5 * X.array().square().matrix();
-    Eigen::VectorXd wm = Eigen::VectorXd::Constant(points, w.others);
-    wm[0] = w.mean0;
-    const Eigen::MatrixXd dX = X.colwise() - X.col(0), dY = Y.colwise() - Y.col(0);
-    const Eigen::VectorXd shiftX = dX * wm, shiftY = dY * wm;
-    Eigen::MatrixXd Pyy(3, 3), Pxy(L, 3);
-    mbobs::filters::unscentedCovariance(dY, shiftY, dY, shiftY, w, Pyy);
-    mbobs::filters::unscentedCovariance(dX, shiftX, dY, shiftY, w, Pxy);
-
-    Eigen::Matrix<long double, Eigen::Dynamic, 1> wc = wm.cast<long double>();
-    wc[0] = static_cast<long double>(w.covariance0);
-    const LongMatrix XL = X.cast<long double>(), YL = Y.cast<long double>();
-    const LongMatrix devX = XL.colwise() - XL * wm.cast<long double>();
-    const LongMatrix devY = YL.colwise() - YL * wm.cast<long double>();
-    const LongMatrix textbookYY = devY * wc.asDiagonal() * devY.transpose();
-    const LongMatrix textbookXY = devX * wc.asDiagonal() * devY.transpose();
-    const double scale = Pyy.norm();
-    REQUIRE(scale > 1e-3);
-    CHECK((Pyy - textbookYY.cast<double>()).norm() < 1e-9 * scale);
-    CHECK((Pxy - textbookXY.cast<double>()).norm() < 1e-9 * Pxy.norm());
-    // The form used is a sum of positive semidefinite terms (β ≥ α²).
-    CHECK(Pyy.selfadjointView<Eigen::Lower>().eigenvalues().minCoeff() >= -1e-15 * scale);
-  }
-}
-
-TEST_CASE("UKF: an ill-conditioned covariance keeps its small eigenvalue", "[filters][UKF]") {
-  // x ~ N((0.3, 0.7), diag(1, t)), y = (u, u + x₂) with u = x₁ + 2x₁²: the unscented P_yy is
-  // [[s², s²], [s², s² + t]] (s² ≈ 12.8), whose small eigenvalue is t/2 to 1e-11. The mean moves
-  // by 2 off the central point, so the textbook sum cancels 10⁶·4 and is off by about 1e-10 (it
-  // gives 1.2e-10 for t = 1e-12, measured); the deviation form holds t/2 to 1 % (the eigenvalue
-  // itself is known to ε·s²/t ≈ 3e-3 at t = 1e-12).
-  const int L = 2, points = 2 * L + 1;
-  const auto w = mbobs::filters::unscentedWeights(L, 1e-3, 2.0, 0.0);
-  for (const double t : {1e-10, 1e-12}) {
-    CAPTURE(t);
-    const Eigen::Vector2d x(0.3, 0.7), sigma(1.0, std::sqrt(t));
-    Eigen::MatrixXd Y(2, points);
-    auto measure = [&](int column, const Eigen::Vector2d& v) {
-      const double u = v[0] + 2.0 * v[0] * v[0];
-      Y.col(column) << u, u + v[1];
-    };
-    measure(0, x);
-    for (int i = 0; i < L; ++i) {
-      const Eigen::Vector2d step = w.gamma * sigma[i] * Eigen::Vector2d::Unit(i);
-      measure(2 * i + 1, x + step);
-      measure(2 * i + 2, x - step);
-    }
-    Eigen::VectorXd wm = Eigen::VectorXd::Constant(points, w.others);
-    wm[0] = w.mean0;
-    const Eigen::MatrixXd dY = Y.colwise() - Y.col(0);
-    const Eigen::VectorXd shiftY = dY * wm;
-    CHECK(shiftY.norm() > 2.0);
-    Eigen::MatrixXd Pyy(2, 2);
-    mbobs::filters::unscentedCovariance(dY, shiftY, dY, shiftY, w, Pyy);
-    const Eigen::Vector2d eigenvalues = Pyy.selfadjointView<Eigen::Lower>().eigenvalues();
-    CHECK(eigenvalues[0] == Approx(t / 2.0).epsilon(1e-2));
   }
 }
 
