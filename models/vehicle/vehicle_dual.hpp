@@ -22,8 +22,8 @@ constexpr int kLaneWidth = 2;
 
 template <int N>
 struct Dual {
-  /// N derivatives in lanes; the last lane's unused slot stays zero (every operation maps zero
-  /// derivatives to zero).
+  /// N derivatives in lanes; for odd N the last lane's second slot is padding, and stays zero
+  /// (every operation maps zero derivatives to zero).
   static constexpr std::size_t kLanes = (static_cast<std::size_t>(N) + kLaneWidth - 1) / kLaneWidth;
   double v;
   std::array<Lanes, kLanes> d;
@@ -31,7 +31,7 @@ struct Dual {
   Dual() : v(0.0), d{} {}
   Dual(double value) : v(value), d{} {}  // NOLINT(google-explicit-constructor): constants mix freely
   /// A value whose derivative lanes are left unwritten, for the operations below that write every
-  /// lane: zeroing them first costs a memset a temporary at -O2, where it is not optimized away.
+  /// lane: zeroing them first cost a memset per temporary at -O2, where it is not optimized away.
   struct Unset {};
   Dual(double value, Unset) : v(value) {}  // NOLINT(cppcoreguidelines-pro-type-member-init)
   static Dual variable(double value, int i) {
@@ -155,3 +155,5 @@ template <class T> inline V3<T> cross(const V3<T>& a, const V3<T>& b) {
 template <class T> inline V3<T> lift(double x, double y, double z) { return {T(x), T(y), T(z)}; }
 
 }  // namespace mbobs::vehicle::detail
+
+#undef MBOBS_DUAL_LANES  // used by the definitions above only
