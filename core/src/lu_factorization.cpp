@@ -81,6 +81,22 @@ void solveTransposedKernel(const double* a, const int* interchange, int runtimeS
   for (int k = n - 1; k >= 0; --k) std::swap(v[k], v[interchange[k]]);
 }
 
+// Copies the n×n matrix whose column j starts at columnAt(j) into a (column-major) by plain loops
+// (Eigen's assignment from a Ref costs more than the 25 entries of a 5×5); false if an entry is not
+// finite (0·x is NaN for a NaN or an infinite x, and poisons the sum).
+template <typename ColumnAt>
+bool copyFinite(int n, ColumnAt columnAt, double* a) {
+  double poison = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double* column = columnAt(j);
+    for (int i = 0; i < n; ++i) {
+      a[j * n + i] = column[i];
+      poison += 0.0 * column[i];
+    }
+  }
+  return poison == 0.0;
+}
+
 // The smallest |U_kk| above the tolerance relative to the largest; NaN fails both comparisons,
 // so a NaN pivot is refused too.
 inline bool pivotsAccepted(double smallest, double largest, double relativePivotTolerance) {
@@ -111,31 +127,17 @@ LuFactorization::LuFactorization(int n)
 
 bool LuFactorization::factorize(ConstMatrixRef A, double relativePivotTolerance) {
   if (n_ == 0) return true;
-  double smallest = 0.0, largest = 0.0;
   if (n_ > kSmallSize) {
     // Eigen's pivot search and min/max do not propagate NaN: test the entries first.
     if (!A.allFinite()) return false;
     large_.compute(A);
     const auto pivots = large_.matrixLU().diagonal().cwiseAbs();
-    smallest = pivots.minCoeff();
-    largest = pivots.maxCoeff();
-  } else {
-    // The copy by plain loops (Eigen's assignment from a Ref costs more than the 25 entries of a
-    // 5×5), and a non-finite entry anywhere in A turns `poison` into NaN.
-    double* a = lu_.data();
-    const double* source = A.data();
-    const Eigen::Index stride = A.outerStride();
-    double poison = 0.0;
-    for (int j = 0; j < n_; ++j)
-      for (int i = 0; i < n_; ++i) {
-        const double value = source[j * stride + i];
-        a[j * n_ + i] = value;
-        poison += 0.0 * value;
-      }
-    if (!(poison == 0.0)) return false;
-    return factorizeCopy(relativePivotTolerance);
+    return pivotsAccepted(pivots.minCoeff(), pivots.maxCoeff(), relativePivotTolerance);
   }
-  return pivotsAccepted(smallest, largest, relativePivotTolerance);
+  const double* source = A.data();
+  const Eigen::Index stride = A.outerStride();
+  return copyFinite(n_, [&](int j) { return source + j * stride; }, lu_.data()) &&
+         factorizeCopy(relativePivotTolerance);
 }
 
 bool LuFactorization::factorizeCopy(double relativePivotTolerance) {
@@ -154,17 +156,8 @@ bool LuFactorization::factorizeColumns(const double* source, Eigen::Index leadin
     return factorize(gathered_, relativePivotTolerance);
   }
   if (n_ == 0) return true;
-  double* a = lu_.data();
-  double poison = 0.0;
-  for (int j = 0; j < n_; ++j) {
-    const double* column = source + columns[static_cast<std::size_t>(j)] * leadingDimension;
-    for (int i = 0; i < n_; ++i) {
-      a[j * n_ + i] = column[i];
-      poison += 0.0 * column[i];
-    }
-  }
-  if (!(poison == 0.0)) return false;
-  return factorizeCopy(relativePivotTolerance);
+  const auto columnAt = [&](int j) { return source + columns[static_cast<std::size_t>(j)] * leadingDimension; };
+  return copyFinite(n_, columnAt, lu_.data()) && factorizeCopy(relativePivotTolerance);
 }
 
 void LuFactorization::solveColumnsInPlace(double* B, Eigen::Index leadingDimension, Eigen::Index count) const {

@@ -438,8 +438,9 @@ void ErrorEkf::step(const Measurement& measurement) {
                             (!quasiStaticColumns_.empty() && !haveQuasiStatic_));
     if (linearise || refresh) {
       // Φq as ALI3-P left it (its last iterate, within its tolerance of q) where it keeps one:
-      // the linkages' dense path (on the four-bar 330 instructions of about 6 k of the
-      // filter's own work a step, on the five-bar 580 of about 12 k).
+      // the linkages' dense path (an evaluation, Kinematics::evaluateJacobian, costs about 470
+      // instructions on the four-bar against the filter's own 6 k a step, 790 of 12 k on the
+      // five-bar; callgrind, 2026-12-22).
       const Eigen::MatrixXd* constraintJacobian = stepper_->lastConstraintJacobian();
       if (accelerationSensors_)
         derivatives_->compute(state_.q, state_.qp, state_.qpp, state_.t, constraintJacobian);
