@@ -115,9 +115,9 @@ VehicleParameters VehicleParameters::fromJson(const nlohmann::json& j, const std
   p.gravity = r.number("gravity_m_s2", p.gravity);
   p.steeringRatio = r.positiveNumber("steering_ratio", p.steeringRatio);
   p.ackermann = r.nonNegativeNumber("ackermann", p.ackermann);
-  if (p.ackermann > 1.0)
-    throw InputError(r.locationOf("ackermann") + ": expected a fraction from 0 (parallel) to 1 (full), got " +
-                     text(p.ackermann));
+  if (p.ackermann > kMaxAckermann)
+    throw InputError(r.locationOf("ackermann") + ": expected 0 (parallel) to " + text(kMaxAckermann) +
+                     " (1: full Ackermann), got " + text(p.ackermann));
   p.driveTorqueBias = r.number("drive_torque_bias_Nm", p.driveTorqueBias);
   if (r.has("maneuver"))
     p.maneuver = TimeSeriesSource::fromJson(r.value("maneuver"), r.locationOf("maneuver"), Maneuver::inputColumns(),

@@ -23,7 +23,8 @@
 ///   torque of a longitudinal feed-forward, vehicle_model.hpp), wheel_speed_regularization_rad_s (0.5: ω_ε of the tanh in brakes and
 ///   rolling resistance), air_density_kg_m3 (1.2), drag_coefficient (0.8), frontal_area_m2 (1.2),
 ///   gravity_m_s2 (−9.81, along z), steering_ratio (1: the maneuver's steering column divided by
-///   this is the road-wheel angle), ackermann (0: parallel steer; 1: full Ackermann),
+///   this is the road-wheel angle), ackermann (0: parallel steer; 1: full Ackermann; above 1, up to
+///   kMaxAckermann, the inner wheel steers more than full Ackermann, as "Ackermann percentage" over 100 %),
 ///   drive_torque_bias_Nm (0: added to the maneuver's drive torque; the "true" vehicle of an
 ///   experiment sets it to model a torque-sensor bias), maneuver (CSV file, or the object form of
 ///   time_series.hpp mapping the inputs to a log's columns (maneuver.hpp); absent: no inputs),
@@ -39,6 +40,10 @@
 #include "mbobs/time_series.hpp"
 
 namespace mbobs::vehicle {
+
+/// The largest Ackermann factor accepted (1 = full Ackermann): it catches a percentage given as such
+/// (100 for full), and measured steering geometries stay well below it.
+inline constexpr double kMaxAckermann = 10.0;
 
 struct VehicleParameters {
   double chassisMass = 450.0;                                   ///< kg

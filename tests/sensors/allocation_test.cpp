@@ -9,6 +9,7 @@
 #include <new>
 
 #include "accelerometer.hpp"
+#include "accelerometer_3pt.hpp"
 #include "angle.hpp"
 #include "encoder.hpp"
 #include "gyroscope.hpp"
@@ -63,6 +64,11 @@ TEST_CASE("sensors: measure and jacobians do not allocate") {
         sensors.push_back(make<s::Angle>(*model, {{"attach", body.name}}));
         sensors.push_back(make<s::Accelerometer>(
             *model, {{"attach", body.name}, {"position_m", {2.0, 0.5}}, {"axis_angle_rad", 1.0}}));
+        const bool secondMoves = !body.second.fixed;
+        sensors.push_back(make<s::Accelerometer3pt>(
+            *model, {{"attach", body.name}, {"point", secondMoves ? "second" : "first"}, {"jacobian", "exact"}}));
+        sensors.push_back(make<s::Accelerometer3pt>(
+            *model, {{"attach", body.name}, {"point", secondMoves ? "second" : "first"}, {"jacobian", "reference"}}));
       }
       sensors.push_back(make<s::Encoder>(*model, {{"attach", model->coordinateNames().back()}}));
       sensors.push_back(make<s::Velocity>(*model, {{"attach", model->coordinateNames().front()}}));

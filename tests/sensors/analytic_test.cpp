@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "accelerometer.hpp"
+#include "accelerometer_3pt.hpp"
 #include "angle.hpp"
 #include "encoder.hpp"
 #include "fourbar.hpp"
@@ -318,4 +319,34 @@ TEST_CASE("sensors: coincident points are a NumericalError naming the sensor") {
   CHECK_THROWS_AS(
       make<s::Velocity>(model, {{"attach", "theta"}})->jacobians(q, zero, zero, wide, hqp, hqpp),
       mbobs::Error);
+}
+
+TEST_CASE("accelerometer_3pt: a point's acceleration along a body's direction, no gravity") {
+  // On the four-bar the crank's second point 1 moves on a circle of radius L = 2 about A:
+  // along the crank (u1 = (cos θ, sin θ)) it reads the centripetal −L·θ̇² and nothing of θ̈ or g.
+  const mbobs::models::FourBar model;
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const auto alongCrank = make<s::Accelerometer3pt>(model, {{"attach", "crank"}});
+  for (int i = 0; i < 20; ++i) {
+    const double th = pi * u(rng), thp = 3.0 * u(rng), thpp = 10.0 * u(rng);
+    const State st = stateAt(model, one(th), one(thp), one(thpp));
+    INFO("θ = " << th << ", θ̇ = " << thp << ", θ̈ = " << thpp);
+    CHECK(measure(*alongCrank, st) == Approx(-2.0 * thp * thp).epsilon(1e-10).margin(1e-10));
+  }
+  // Any pair of bodies: p̈3 · (p2 − p1)/|p2 − p1| with the points read off the state directly.
+  for (const auto& m : models()) {
+    for (int i = 0; i < 5; ++i) {
+      const State st = randomState(*m, rng);
+      for (const auto& direction : m->planarBodies())
+        for (const auto& measured : m->planarBodies()) {
+          if (measured.second.fixed) continue;
+          const Eigen::Vector2d d = s::pointPosition(direction.second, st.q) - s::pointPosition(direction.first, st.q);
+          const double expected = s::pointRate(measured.second, st.qpp).dot(d.normalized());
+          INFO(m->name() << ": along " << direction.name << ", point 2 of " << measured.name);
+          CHECK(measure(*make<s::Accelerometer3pt>(*m, {{"attach", direction.name}, {"point_body", measured.name}}), st) ==
+                Approx(expected).epsilon(1e-12).margin(1e-12));
+        }
+    }
+  }
 }

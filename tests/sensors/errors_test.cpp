@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include "accelerometer.hpp"
+#include "accelerometer_3pt.hpp"
 #include "angle.hpp"
 #include "encoder.hpp"
 #include "fourbar.hpp"
@@ -103,4 +104,19 @@ TEST_CASE("sensor parameters: values are checked") {
   CHECK_THAT(messageOf<s::Gyroscope>(model, {{"attach", 3}}), Contains("expected a string"));
   CHECK_THAT(messageOf<s::Gyroscope>(model, {{"attach", ""}}), Contains("must not be empty"));
   CHECK_THAT(messageOf<s::Gyroscope>(model, json::array()), Contains("expected an object"));
+}
+
+TEST_CASE("sensor parameters: the three-point accelerometer's points and Jacobian rule") {
+  const mbobs::models::FourBar model;
+  const auto rocker = messageOf<s::Accelerometer3pt>(model, {{"attach", "crank"}, {"point_body", "rocker"}});
+  CHECK_THAT(rocker, Contains("accelerometer_3pt:crank"));
+  CHECK_THAT(rocker, Contains("/point: the second point of body 'rocker' is fixed to the ground"));
+  CHECK_THAT(messageOf<s::Accelerometer3pt>(model, {{"attach", "crank"}, {"point", "third"}}),
+             Contains("/point: expected \"first\" or \"second\""));
+  CHECK_THAT(messageOf<s::Accelerometer3pt>(model, {{"attach", "crank"}, {"point_body", "copler"}}),
+             Contains("/point_body:"));
+  CHECK_THAT(messageOf<s::Accelerometer3pt>(model, {{"attach", "crank"}, {"jacobian", "toolbox"}}),
+             Contains("/jacobian: expected \"exact\" or \"reference\""));
+  CHECK_THAT(messageOf<s::Accelerometer3pt>(model, {{"attach", "crank"}, {"position_m", {1, 0}}}),
+             Contains("position_m"));
 }

@@ -7,8 +7,10 @@
 #include <sstream>
 
 #include "accelerometer.hpp"
+#include "accelerometer_3pt.hpp"
 #include "angle.hpp"
 #include "encoder.hpp"
+#include "fourbar.hpp"
 #include "gyroscope.hpp"
 #include "sensor_test_support.hpp"
 #include "velocity.hpp"
@@ -68,6 +70,12 @@ TEST_CASE("sensors: analytic Jacobians match central finite differences") {
             *model, {{"attach", body.name}, {"position_m", {1.0, 0.25}},
                      {"axis_angle_rad", 0.4}, {"gravity_m_s2", {3.0, -7.0}}}));
       }
+      for (const auto& direction : bodies)
+        for (const auto& measured : bodies)
+          for (const char* point : {"first", "second"})
+            if (!(std::string(point) == "first" ? measured.first : measured.second).fixed)
+              sensors.push_back(make<s::Accelerometer3pt>(
+                  *model, {{"attach", direction.name}, {"point_body", measured.name}, {"point", point}}));
       for (const auto& name : model->coordinateNames()) {
         sensors.push_back(make<s::Encoder>(*model, {{"attach", name}}));
         sensors.push_back(make<s::Velocity>(*model, {{"attach", name}}));
@@ -140,5 +148,26 @@ TEST_CASE("sensors: measureWithJacobians gives exactly what measure and jacobian
         }
       }
     }
+  }
+}
+
+TEST_CASE("accelerometer_3pt: the toolbox's Jacobian rule differs from the derivative") {
+  // mbeSensorAccelerometer3pt takes ∂u1/∂p2 as I/L²: on the four-bar coupler (L = 8 m) its
+  // ∂h/∂q is off wherever p̈3 has a component along u1 or L ≠ 1, and its q̈ part is exact.
+  std::mt19937 rng(11);
+  const mbobs::models::FourBar model;
+  const nlohmann::json exact = {{"attach", "coupler"}, {"point_body", "coupler"}, {"point", "second"}};
+  nlohmann::json reference = exact;
+  reference["jacobian"] = "reference";
+  const s::Accelerometer3pt e(model, exact), r(model, reference);
+  CHECK(r.referenceJacobian());
+  CHECK_FALSE(e.referenceJacobian());
+  for (int i = 0; i < 5; ++i) {
+    const State state = randomState(model, rng);
+    const auto a = analytic(r, state);
+    const auto fd = finiteDifferences(r, state, false);
+    CHECK((a.hq - fd.hq).cwiseAbs().maxCoeff() > 1e-3 * std::max(1.0, fd.hq.cwiseAbs().maxCoeff()));
+    requireMatch(a.hqpp, fd.hqpp, "dh/dqpp");
+    CHECK(measure(r, state) == measure(e, state));
   }
 }

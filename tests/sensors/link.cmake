@@ -1,6 +1,6 @@
 # The sensor tests link the sensors' static libraries and the linkage models they run on.
 target_link_libraries(${MBOBS_TEST_TARGET} PRIVATE
-  mbobs_sensor_gyroscope mbobs_sensor_accelerometer mbobs_sensor_encoder
+  mbobs_sensor_gyroscope mbobs_sensor_accelerometer mbobs_sensor_accelerometer_3pt mbobs_sensor_encoder
   mbobs_sensor_velocity mbobs_sensor_angle mbobs_sensor_planar mbobs_model_fourbar)
 if(TARGET mbobs_model_fivebar)
   target_link_libraries(${MBOBS_TEST_TARGET} PRIVATE mbobs_model_fivebar)

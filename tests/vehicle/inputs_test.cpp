@@ -285,7 +285,8 @@ TEST_CASE("vehicle: JSON parameter errors name the key", "[vehicle][parameters]"
   CHECK(contains(error({{"track_m", {1.3, 1.3, 1.3}}}), "track_m: expected a number or [front, rear]"));
   CHECK(contains(error({{"suspension_damping_N_s_m", {2000, -5}}}), "suspension_damping_N_s_m: expected non-negative"));
   CHECK(contains(error({{"brake_front_share", 1.5}}), "brake_front_share: expected a fraction"));
-  CHECK(contains(error({{"ackermann", 2}}), "ackermann: expected a fraction"));
+  CHECK(contains(error({{"ackermann", 12}}), "ackermann: expected 0 (parallel) to 10"));
+  CHECK(contains(error({{"ackermann", -1}}), "ackermann: expected a non-negative"));
   CHECK(contains(error({{"tyre", {{"type", "magic_formla"}}}}), "did you mean 'magic_formula'?"));
   CHECK(contains(error({{"tyre", {{"pKy1_1_rad", -3}}}}), "pKy1_1_rad"));
   CHECK(contains(error({{"tyre", 3}}), "tyre: expected an object"));

@@ -112,7 +112,7 @@ TEST_CASE("vehicle: constraint derivatives match central differences", "[vehicle
 }
 
 TEST_CASE("vehicle: the driving terms are b(t) and its derivatives", "[vehicle][derivatives]") {
-  for (double ackermann : {0.0, 1.0}) {
+  for (double ackermann : {0.0, 1.0, 4.0}) {
     const VehicleModel model = steeredModel(ackermann);
     const int m = L::m;
     Eigen::VectorXd b(m), bd(m), bdd(m), bp(m), bm(m), bdp(m), bdm(m), unused(m);
