@@ -62,6 +62,21 @@
 #ifdef HAVE_MBOBS_FILTER_DIEKFPM
 #include "diekf_pm.hpp"
 #endif
+#ifdef HAVE_MBOBS_FILTER_ERROREKF_EJ
+#include "error_ekf_ej.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_DIRECT_EEKF_FJ
+#include "direct_eekf_fj.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_DIRECT_EEKF_FE
+#include "direct_eekf_fe.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_AERROREKF
+#include "aerror_ekf.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_ERROREKF_SHAPING
+#include "error_ekf_shaping.hpp"
+#endif
 
 // ---- heap allocation counter: the one the allocation tests use --------------------------------
 #include "../tests/support/malloc_counter.hpp"
@@ -324,6 +339,22 @@ inline std::vector<FilterSpec> filters() {
 #endif
 #ifdef HAVE_MBOBS_FILTER_DIEKFPM
   out.push_back({"DIEKFpm", [] { return std::make_unique<mbobs::filters::DiekfPm>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_ERROREKF_EJ
+  out.push_back({"errorEKF_EJ", [] { return std::make_unique<mbobs::filters::ErrorEkf>(mbobs::filters::errorEkfEj()); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_DIRECT_EEKF_FJ
+  out.push_back(
+      {"Direct_eEKF_FJ", [] { return std::make_unique<mbobs::filters::ErrorEkf>(mbobs::filters::directEekfFj()); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_DIRECT_EEKF_FE
+  out.push_back({"Direct_eEKF_FE", [] { return mbobs::filters::makeDirectEekfFe(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_AERROREKF
+  out.push_back({"AerrorEKF", [] { return mbobs::filters::makeAerrorEkf(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_ERROREKF_SHAPING
+  out.push_back({"errorEKF_shaping", [] { return mbobs::filters::makeErrorEkfShaping(); }});
 #endif
   return out;
 }

@@ -30,9 +30,20 @@ DemoTuning::DemoTuning(const nlohmann::json& table, const std::string& location)
     const auto& filters = key.value();
     entry.common = readEntry(filters.contains("default") ? filters.at("default") : nlohmann::json::object(),
                              at + "/default", NoiseParameters::classDefaults());
-    for (auto filter = filters.begin(); filter != filters.end(); ++filter)
-      if (filter.key() != "note" && filter.key() != "default")
-        entry.filters[filter.key()] = readEntry(filter.value(), at + "/" + filter.key(), entry.common);
+    for (auto filter = filters.begin(); filter != filters.end(); ++filter) {
+      if (filter.key() == "note" || filter.key() == "default") continue;
+      const std::string where = at + "/" + filter.key();
+      nlohmann::json noise = filter.value();
+      if (noise.is_object() && noise.contains("options")) {
+        const auto& options = noise.at("options");
+        if (!options.is_object())
+          throw InputError(where + "/options: expected an object of the filter's own keys, got " + options.dump());
+        entry.options[filter.key()] = Options{options, where + "/options"};
+        noise.erase("options");
+      }
+      if (noise.is_object()) noise.erase("note");
+      entry.filters[filter.key()] = readEntry(noise, where, entry.common);
+    }
     entries_[key.key()] = std::move(entry);
   }
 }
@@ -47,6 +58,15 @@ NoiseParameters DemoTuning::defaultsFor(const std::string& filter, const std::st
   if (entry == entries_.end()) return NoiseParameters::classDefaults();
   const auto own = entry->second.filters.find(filter);
   return own == entry->second.filters.end() ? entry->second.common : own->second;
+}
+
+DemoTuning::Options DemoTuning::optionsFor(const std::string& filter, const std::string& key) const {
+  const auto entry = entries_.find(key);
+  if (entry != entries_.end()) {
+    const auto own = entry->second.options.find(filter);
+    if (own != entry->second.options.end()) return own->second;
+  }
+  return Options{nlohmann::json::object(), "the tuning table (no options for " + filter + " on '" + key + "')"};
 }
 
 std::vector<std::string> DemoTuning::keys() const {

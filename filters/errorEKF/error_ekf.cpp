@@ -4,6 +4,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "absolute_state.hpp"
+#include "fixed_options.hpp"
+#include "full_jacobian_transition.hpp"
 #include "mbobs/index_ops.hpp"
 #include "mbobs/plant_noise.hpp"
 
@@ -11,8 +14,13 @@ namespace mbobs::filters {
 
 void ErrorEkf::initialize(const FilterSetup& setup) {
   begin(setup);
-  const auto options = ErrorEkfOptions::read(setup.parameters, parametersLocation(), *model_,
-                                             NoiseParameters::defaultsFor(name(), *model_));
+  const auto parameters =
+      withFixedOptions(setup.parameters, variant_.fixed, parametersLocation(), name(), "errorEKF");
+  const auto options =
+      ErrorEkfOptions::read(parameters, parametersLocation(), *model_, NoiseParameters::defaultsFor(name(), *model_));
+  if (options.transition == ErrorEkfOptions::Transition::exact && !model_->hasConstantMassMatrix())
+    throw InputError(parametersLocation() + "/transition: \"exact\" needs a model with a constant mass matrix (its "
+                     "dynamic derivatives leave out ∂M/∂q); '" + model_->name() + "' has a configuration-dependent one");
   resolved_ = options.resolved();
   chooseStrategies(options);
   makeSolvers(options);
@@ -37,7 +45,10 @@ void ErrorEkf::chooseStrategies(const ErrorEkfOptions& options) {
   accelerationSensors_ = sensors_->dependsOnAcceleration();
   dynamicAcceleration_ =
       accelerationSensors_ && options.accelerationJacobian == ErrorEkfOptions::Linearisation::dynamic;
-  dynamicTransition_ = options.transition == ErrorEkfOptions::Linearisation::dynamic;
+  dynamicTransition_ = options.transition == ErrorEkfOptions::Transition::dynamic;
+  const bool exact = options.transition == ErrorEkfOptions::Transition::exact;
+  prepareTransition_ = exact ? &ErrorEkf::buildExactTransition : &ErrorEkf::keepTransition;
+  keepState_ = variant_.absoluteState ? &ErrorEkf::keepAbsoluteState : &ErrorEkf::keepErrorState;
   sensitivityRefresh_ = options.sensitivityRefresh;
   haveDynamicTransition_ = false;
   readingStepsSinceSensitivity_ = 0;
@@ -64,6 +75,8 @@ void ErrorEkf::makeSolvers(const ErrorEkfOptions& options) {
   kinematics_ = std::make_unique<Kinematics>(*model_, kinematicsOptions);
   if (dynamicAcceleration_ || dynamicTransition_ || !quasiStaticColumns_.empty())
     sensitivity_ = AccelerationSensitivity(*model_, options.kinematicOnly);
+  exact_.reset();
+  if (options.transition == ErrorEkfOptions::Transition::exact) exact_ = std::make_unique<DynamicDerivatives>(*model_);
 }
 
 void ErrorEkf::sizeWorkspaces(const FilterSetup& setup, const ErrorEkfOptions& options) {
@@ -118,6 +131,8 @@ void ErrorEkf::sizeWorkspaces(const FilterSetup& setup, const ErrorEkfOptions& o
   predicted_.resize(p);
   innovation_.resize(p);
   dx_.resize(2 * e);
+  absolutePrior_.resize(2 * e);
+  absolutePosterior_.resize(2 * e);
   dxFull_ = Eigen::VectorXd::Zero(2 * f);
   zp_.resize(f);
 }
@@ -180,6 +195,27 @@ void ErrorEkf::buildQuasiStaticResponse() {
   haveQuasiStatic_ = true;
 }
 
+void ErrorEkf::buildExactTransition() {
+  // At the previous corrected estimate, before the multibody step (as the toolbox's full_jac).
+  exact_->compute(state_.q, state_.qp, state_.t, stepper_->extraForce());
+  const Eigen::Index f = model_->dofCount();
+  F_.setIdentity();
+  F_.topRightCorner(f, f).diagonal().setConstant(dt_);
+  addFullJacobianTerms(F_, exact_->byPosition(), exact_->byVelocity(), dt_);
+  haveDynamicTransition_ = true;
+}
+
+void ErrorEkf::keepAbsoluteState() {
+  // X⁻ = [z; ż] of the prediction (all DOFs: "exact" has no excluded ones), X⁺ = X⁻ + Kν.
+  const auto& ind = model_->independentIndices();
+  const Eigen::Index f = model_->dofCount();
+  for (Eigen::Index k = 0; k < f; ++k) {
+    absolutePrior_[k] = state_.q[ind[static_cast<std::size_t>(k)]];
+    absolutePrior_[f + k] = state_.qp[ind[static_cast<std::size_t>(k)]];
+  }
+  throughAbsoluteState(absolutePrior_, dx_, absolutePosterior_);
+}
+
 NoiseParameters::DofState ErrorEkf::estimatedNoise(const NoiseParameters::DofState& all) const {
   const auto e = static_cast<Eigen::Index>(estimated_.size());
   NoiseParameters::DofState out{Eigen::VectorXd(e), Eigen::VectorXd(e), Eigen::VectorXd(e), Eigen::VectorXd(e)};
@@ -223,6 +259,7 @@ void ErrorEkf::step(const Measurement& measurement) {
   ++stepIndex_;
   timing_ = phaseTiming_;  // off: four untaken branches per step
   if (timing_) mark_ = PhaseClock::now();
+  (this->*prepareTransition_)();
   // 1. Multibody prediction of the filter's model.
   const auto report = stepper_->step(state_, dt_);
   if (!report.converged) ++health_.nonConvergedIterations;
@@ -294,6 +331,7 @@ void ErrorEkf::updateWithReadings(const Measurement& measurement) {
   if (timing_) lap(phases_.jacobians);
   sensors_->innovation(measurement.values, predicted_, innovation_);
   update_->apply(P_, H, innovation_, variance_, measurement.available, dx_, health_);
+  (this->*keepState_)();
 }
 
 bool ErrorEkf::dueAtEveryStep(const Available&) { return true; }

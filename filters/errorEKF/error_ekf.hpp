@@ -31,7 +31,11 @@
 /// "acceleration_kinematic_dofs" (DOF names without that position term), "transition"
 /// ("kinematic": F = [I Δt·I; 0 I], the reference | "dynamic": F from the filter's model
 /// linearised, δz̈ ≈ ∂z̈/∂z δz + ∂z̈/∂ż δż (acceleration_sensitivity.hpp) on the estimated DOFs,
-/// discretised by the trapezoidal rule as ALI3-P integrates: F = (I − Δt/2·A)⁻¹(I + Δt/2·A).
+/// discretised by the trapezoidal rule as ALI3-P integrates: F = (I − Δt/2·A)⁻¹(I + Δt/2·A)
+/// | "exact": the toolbox's mbeEstimatorIncrManifold_full_jac (errorEKF_EJ): the exact ∂z̈/∂z,
+/// ∂z̈/∂ż of the matrix-R dynamics (DynamicDerivatives) at the previous corrected estimate, before
+/// the multibody step, at every step, F = [I + Δt²/2·A_z, Δt·I + Δt²/2·A_ż; Δt·A_z, I + Δt·A_ż]
+/// (full_jacobian_transition.hpp); a model with a constant mass matrix and no excluded_dofs).
 /// On a vehicle the chassis speed and the wheel spins are tied by the tyres' slip stiffness
 /// (a mode of about a millisecond); with the kinematic F their errors are independent and each
 /// correction changes the slip, "dynamic" corrects them together), "quasi_static_dofs" (names
@@ -64,6 +68,7 @@
 /// evaluation.
 #include <chrono>
 #include <memory>
+#include <utility>
 
 #include <Eigen/LU>
 
@@ -71,6 +76,7 @@
 #include "error_ekf_options.hpp"
 #include "heading_velocity.hpp"
 #include "kalman_update.hpp"
+#include "mbobs/dynamic_derivatives.hpp"
 #include "mbobs/dynamics.hpp"
 #include "mbobs/filter_base.hpp"
 #include "mbobs/kinematic_derivatives.hpp"
@@ -78,8 +84,19 @@
 
 namespace mbobs::filters {
 
+/// A toolbox estimator that is errorEKF with options fixed (errorEKF_EJ, Direct_eEKF_FJ: their
+/// plugins' folders): its name, the option values it fixes (a user may repeat them, not change
+/// them), and whether it keeps the absolute state X = [z; ż] (absolute_state.hpp).
+struct ErrorEkfVariant {
+  std::string name = "errorEKF";
+  nlohmann::json fixed = nlohmann::json::object();
+  bool absoluteState = false;
+};
+
 class ErrorEkf final : public FilterBase {
 public:
+  ErrorEkf() = default;
+  explicit ErrorEkf(ErrorEkfVariant variant) : variant_(std::move(variant)) {}
   /// Time spent in each phase of step() (seconds, summed over the timed steps): the multibody
   /// prediction, the kinematic derivatives and sensor model with their Jacobians, the covariance
   /// prediction and Kalman update, and the correction on the manifold. Measured only while
@@ -94,13 +111,13 @@ public:
   const PhaseTimes& phaseTimes() const { return phases_; }
   void resetPhaseTimes() { phases_ = {}; }
 
-  std::string name() const override { return "errorEKF"; }
+  std::string name() const override { return variant_.name; }
   void initialize(const FilterSetup& setup) override;
   void step(const Measurement& measurement) override;
   Eigen::VectorXd lastInnovation() const override { return update_->appliedInnovation(); }
   double lastNis() const override { return update_->nis(); }
-  /// The error-state transition F (2e×2e, layout()) the next prediction uses: [I Δt·I; 0 I]
-  /// until a "dynamic" transition has been evaluated.
+  /// The error-state transition F (2e×2e, layout()) the last prediction used ("exact") or the
+  /// next one uses: [I Δt·I; 0 I] until a "dynamic" or "exact" transition has been evaluated.
   const Eigen::MatrixXd& transition() const { return F_; }
   /// "quasi_static_dofs": rows = excluded DOFs (in independentIndices() order), columns = the
   /// quasi-static DOFs (in the order given): ∂z_E/∂z_j; zero until first evaluated (at the first
@@ -116,8 +133,16 @@ private:
   //    are linearisation_refresh_steps old (position_problem keeps them in between).
   using Correction = void (ErrorEkf::*)(const Measurement&);
   using LinearisationDue = bool (ErrorEkf::*)(const Available&);
+  //  - the transition at the start of a step: kept, or the exact one at the corrected estimate;
+  //  - the state the update keeps: the error δx = Kν, or the absolute X (the direct twin).
+  using StepStrategy = void (ErrorEkf::*)();
   Correction correct_ = nullptr;
   LinearisationDue linearisationDue_ = nullptr;
+  StepStrategy prepareTransition_ = nullptr, keepState_ = nullptr;
+  void keepTransition() {}
+  void buildExactTransition();
+  void keepErrorState() {}
+  void keepAbsoluteState();
   void correctFirstOrder(const Measurement& measurement);
   void correctProjected(const Measurement& measurement);
   void correctByPositionProblem(const Measurement& measurement);
@@ -140,6 +165,9 @@ private:
   void spreadCorrection();
   void correctVelocities();
 
+  ErrorEkfVariant variant_;
+  std::unique_ptr<DynamicDerivatives> exact_;  // "transition": "exact"
+  Eigen::VectorXd absolutePrior_, absolutePosterior_;  // the direct twin's X⁻, X⁺
   bool subset_ = false;              // some DOFs excluded from the error state
   std::vector<int> estimated_;       // positions in independentIndices() of the estimated DOFs
   HeadingVelocity heading_;          // "heading_velocity" (inactive by default)

@@ -16,6 +16,9 @@ const Names<Options::Correction> kCorrections{{"first_order", Options::Correctio
                                               {"position_problem", Options::Correction::positionProblem}};
 const Names<Options::Linearisation> kLinearisations{{"kinematic", Options::Linearisation::kinematic},
                                                     {"dynamic", Options::Linearisation::dynamic}};
+const Names<Options::Transition> kTransitions{{"kinematic", Options::Transition::kinematic},
+                                              {"dynamic", Options::Transition::dynamic},
+                                              {"exact", Options::Transition::exact}};
 const Names<Ali3pOptions::SparseTangent> kSparseTangents{{"auto", Ali3pOptions::SparseTangent::automatic},
                                                          {"cholesky", Ali3pOptions::SparseTangent::cholesky},
                                                          {"lu", Ali3pOptions::SparseTangent::lu}};
@@ -83,8 +86,8 @@ Given readKeys(JsonReader& reader, Options& o, const NoiseParameters& noiseDefau
 void checkKeys(const JsonReader& reader, Options& o, const Given& g) {
   o.startFromGivenAcceleration = chosen(reader, "start_acceleration", g.start, kStarts);
   o.accelerationJacobian = chosen(reader, "acceleration_jacobian", g.accelerationJacobian, kLinearisations);
-  o.transition = chosen(reader, "transition", g.transition, kLinearisations);
-  if (g.sensitivityRefresh && o.transition != Options::Linearisation::dynamic && o.quasiStaticNames.empty())
+  o.transition = chosen(reader, "transition", g.transition, kTransitions);
+  if (g.sensitivityRefresh && o.transition != Options::Transition::dynamic && o.quasiStaticNames.empty())
     throw InputError(reader.locationOf("sensitivity_refresh_steps") +
                      ": expected no sensitivity_refresh_steps without \"transition\": \"dynamic\" or "
                      "quasi_static_dofs (it paces their linearisation), got one");
@@ -146,6 +149,11 @@ void resolveDofs(const JsonReader& reader, Options& o, const Model& model, const
                        ": expected an estimated DOF (not in excluded_dofs), got '" + o.quasiStaticNames[i] + "'");
     o.quasiStaticColumns.push_back(static_cast<int>(at - o.estimated.begin()));
   }
+  // The full Jacobian ∂z̈/∂(z, ż) couples every DOF; its rows for excluded DOFs would be dropped.
+  if (o.transition == Options::Transition::exact && !o.excluded.empty())
+    throw InputError(reader.locationOf("excluded_dofs") +
+                     ": expected none with \"transition\": \"exact\" (its full Jacobian couples every DOF), got " +
+                     std::to_string(o.excluded.size()));
   if (!o.quasiStaticColumns.empty() && o.excluded.empty())
     throw InputError(reader.locationOf("quasi_static_dofs") +
                      ": expected excluded_dofs to move (the quasi-static response is that of the excluded DOFs), got none");
@@ -175,9 +183,9 @@ nlohmann::json ErrorEkfOptions::resolved() const {
   out["start_acceleration"] = nameOf(startFromGivenAcceleration, kStarts);
   out["acceleration_jacobian"] = nameOf(accelerationJacobian, kLinearisations);
   out["excluded_dofs"] = excludedNames;
-  out["transition"] = nameOf(transition, kLinearisations);
+  out["transition"] = nameOf(transition, kTransitions);
   out["quasi_static_dofs"] = quasiStaticNames;
-  if (transition == Linearisation::dynamic || !quasiStaticNames.empty())
+  if (transition == Transition::dynamic || !quasiStaticNames.empty())
     out["sensitivity_refresh_steps"] = sensitivityRefresh;
   out["linearisation_refresh_steps"] = linearisationRefresh;
   if (heading.active()) out["heading_velocity"] = heading.resolved();

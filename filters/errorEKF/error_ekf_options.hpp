@@ -18,7 +18,8 @@ namespace mbobs::filters {
 struct ErrorEkfOptions {
   enum class Formulation { ali3p, matrixr };
   enum class Correction { firstOrder, projected, positionProblem };
-  enum class Linearisation { kinematic, dynamic };  // "acceleration_jacobian", "transition"
+  enum class Linearisation { kinematic, dynamic };  // "acceleration_jacobian"
+  enum class Transition { kinematic, dynamic, exact };
 
   NoiseParameters noise;
   Formulation formulation = Formulation::ali3p;
@@ -29,7 +30,7 @@ struct ErrorEkfOptions {
   bool sequentialUpdate = false;            ///< "update": "sequential" (else "batch")
   bool startFromGivenAcceleration = false;  ///< "start_acceleration": "given" (else "zero")
   Linearisation accelerationJacobian = Linearisation::kinematic;
-  Linearisation transition = Linearisation::kinematic;
+  Transition transition = Transition::kinematic;
   int sensitivityRefresh = 1;    ///< "sensitivity_refresh_steps" (≥ 1)
   int linearisationRefresh = 1;  ///< "linearisation_refresh_steps" (≥ 1; > 1 with position_problem only)
   // DOF names as given (written back so) and what they resolve to on the model.

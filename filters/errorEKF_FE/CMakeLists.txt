@@ -1,4 +1,4 @@
-add_library(mbobs_filter_errorEKF_FE STATIC error_ekf_fe.cpp)
+add_library(mbobs_filter_errorEKF_FE STATIC error_ekf_fe.cpp fe_plant_noise.cpp)
 target_include_directories(mbobs_filter_errorEKF_FE PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mbobs_filter_errorEKF_FE PUBLIC mbobs_core mbobs_filter_common PRIVATE mbobs_warnings)
 set_target_properties(mbobs_filter_errorEKF_FE PROPERTIES CXX_VISIBILITY_PRESET hidden)

@@ -1,6 +1,10 @@
 #include "error_ekf_fe.hpp"
 
+#include <utility>
+
+#include "absolute_state.hpp"
 #include "choice.hpp"
+#include "full_jacobian_transition.hpp"
 #include "mbobs/index_ops.hpp"
 #include "mbobs/json_reader.hpp"
 
@@ -12,12 +16,14 @@ const Names<bool> kCorrections{{"first_order", false}, {"position_problem", true
 }  // namespace
 
 ErrorEkfFeOptions ErrorEkfFeOptions::read(const nlohmann::json& parameters, const std::string& location,
-                                          const NoiseParameters& noiseDefaults) {
+                                          const NoiseParameters& noiseDefaults,
+                                          const std::function<void(JsonReader&)>& variantKeys) {
   JsonReader reader(parameters, location);
   ErrorEkfFeOptions o;
   o.noise = NoiseParameters::read(reader, noiseDefaults);
   const std::string formulation = reader.string("formulation", o.formulation);
   const std::string correction = reader.string("correction", "first_order");
+  if (variantKeys) variantKeys(reader);
   reader.finish();
   o.formulation = chosen(reader, "formulation", formulation, kFormulations);
   o.positionProblemCorrection = chosen(reader, "correction", correction, kCorrections);
@@ -32,43 +38,53 @@ nlohmann::json ErrorEkfFeOptions::resolved() const {
   return out;
 }
 
+ErrorEkfFe::ErrorEkfFe(std::string name, bool absoluteState, std::unique_ptr<FePlantNoise> plantNoise)
+    : name_(std::move(name)),
+      absoluteState_(absoluteState),
+      plantNoise_(plantNoise ? std::move(plantNoise) : std::make_unique<WhitePlantNoise>()) {}
+
 void ErrorEkfFe::initialize(const FilterSetup& setup) {
   begin(setup);
-  const auto options =
-      ErrorEkfFeOptions::read(setup.parameters, parametersLocation(), NoiseParameters::defaultsFor(name(), *model_));
-  const auto& noise = options.noise;
+  const auto options = ErrorEkfFeOptions::read(
+      setup.parameters, parametersLocation(), NoiseParameters::defaultsFor(name(), *model_),
+      [this](JsonReader& reader) { plantNoise_->read(reader, *model_, name()); });
   requireConstantMassMatrix();
   positionProblemCorrection_ = options.positionProblemCorrection;
   resolved_ = options.resolved();
-
-  const int n = model_->coordinateCount();
-  const int f = model_->dofCount();
-  const int p = sensors_->dimension();
-  layout_ = dofStateLayout(f, true);
+  plantNoise_->writeTo(resolved_);
+  keepState_ = absoluteState_ ? &ErrorEkfFe::keepAbsoluteState : &ErrorEkfFe::keepErrorState;
+  layout_ = dofStateLayout(model_->dofCount(), true);
   stepper_ = makeFormulation(*model_, options.formulation);
   stepper_->reset();
   stepper_->extraForce().setZero();
   derivatives_ = std::make_unique<KinematicDerivatives>(*model_);
   dynamics_ = std::make_unique<DynamicDerivatives>(*model_);
   kinematics_ = std::make_unique<Kinematics>(*model_);
-  update_ = std::make_unique<KalmanUpdate>(3 * f, p);
+  sizeWorkspaces(setup, options.noise);
+}
+
+void ErrorEkfFe::sizeWorkspaces(const FilterSetup& setup, const NoiseParameters& noise) {
+  const int n = model_->coordinateCount();
+  const int f = model_->dofCount();
+  const int p = sensors_->dimension();
+  const int size = 3 * f + plantNoise_->extraStates(f);  // the error state and a noise state, if any
+  update_ = std::make_unique<KalmanUpdate>(size, p);
   update_->setGates(setup.gateChi2);
-  P_ = Eigen::MatrixXd::Zero(3 * f, 3 * f);
+  P_ = Eigen::MatrixXd::Zero(size, size);
   P_.diagonal().segment(0, f).setConstant(noise.initVarZ);
   P_.diagonal().segment(f, f).setConstant(noise.initVarZp);
   P_.diagonal().segment(2 * f, f).setConstant(noise.initVarZpp);
+  plantNoise_->initialize(f, noise.transitionNoiseZpp, P_);
   F0_ = Eigen::MatrixXd::Identity(3 * f, 3 * f);
   F0_.block(0, f, f, f).diagonal().setConstant(dt_);
   F0_.block(f, 2 * f, f, f).diagonal().setConstant(dt_);
   F0_.block(0, 2 * f, f, f).diagonal().setConstant(0.5 * dt_ * dt_);
   F_ = F0_;
-  Qd_ = Eigen::MatrixXd::Zero(3 * f, 3 * f);
-  Qd_.diagonal().segment(2 * f, f).setConstant(noise.transitionNoiseZpp);
-  H_.resize(p, 3 * f);
+  H_ = Eigen::MatrixXd::Zero(p, size);  // a noise state's columns stay zero
   hq_.resize(p, n);
   hqp_.resize(p, n);
   hqpp_.resize(p, n);
-  scratch_.resize(3 * f, 3 * f);
+  scratch_.resize(size, size);
   M_.resize(n, n);
   model_->massMatrix(state_.q, M_);
   MR_.resize(n, f);
@@ -76,7 +92,10 @@ void ErrorEkfFe::initialize(const FilterSetup& setup) {
   variance_ = setup.measurementStd.array().square();
   predicted_.resize(p);
   innovation_.resize(p);
-  dx_.resize(3 * f);
+  dx_.resize(size);
+  prior_.resize(size);
+  absolutePrior_.resize(3 * f);
+  absolutePosterior_.resize(3 * f);
   zp_.resize(f);
   zpp_.resize(f);
   dq_.resize(n);
@@ -90,35 +109,55 @@ Eigen::VectorXd ErrorEkfFe::forceEstimate() const {
 }
 
 void ErrorEkfFe::step(const Measurement& measurement) {
-  const int f = model_->dofCount();
-  const auto& ind = model_->independentIndices();
+  predict();
+  dx_.setZero();
+  update_->clear();
+  const int applied = measurement.any() ? updateWithReadings(measurement) : 0;
+  if (hasPrior_) dx_ += prior_;  // δX⁺ = δX⁻ + Kν
+  plantNoise_->corrected(dx_, P_, F_, applied > 0);
+  if (!isPositiveDefinite(P_, scratch_)) ++health_.notPositiveDefinite;
+  correct(measurement);
+}
+
+void ErrorEkfFe::predict() {
   // Transition matrix from the exact dynamic derivatives at the previous estimate.
   dynamics_->compute(state_.q, state_.qp, state_.t, stepper_->extraForce());
-  const auto& Az = dynamics_->byPosition();
-  const auto& Azp = dynamics_->byVelocity();
   F_ = F0_;
-  F_.block(0, 0, f, f) += (0.5 * dt_ * dt_) * Az;
-  F_.block(0, f, f, f) += (0.5 * dt_ * dt_) * Azp;
-  F_.block(f, 0, f, f) += dt_ * Az;
-  F_.block(f, f, f, f) += dt_ * Azp;
+  addFullJacobianTerms(F_, dynamics_->byPosition(), dynamics_->byVelocity(), dt_);
   // Multibody prediction with the accumulated force correction.
   const auto report = stepper_->step(state_, dt_);
   if (!report.converged) ++health_.nonConvergedIterations;
-  scratch_.noalias() = F_ * P_;
-  P_.noalias() = scratch_ * F_.transpose();
-  P_ += Qd_;
-  dx_.setZero();
-  update_->clear();
-  if (measurement.any()) {
-    derivatives_->compute(state_.q, state_.qp, state_.qpp, state_.t);
-    sensors_->measure(state_.q, state_.qp, state_.qpp, predicted_);
-    sensors_->jacobians(state_.q, state_.qp, state_.qpp, hq_, hqp_, hqpp_);
-    derivatives_->independentJacobians(hq_, hqp_, hqpp_, H_.leftCols(f), H_.middleCols(f, f),
-                                       H_.rightCols(f));
-    sensors_->innovation(measurement.values, predicted_, innovation_);
-    update_->apply(P_, H_, innovation_, variance_, measurement.available, dx_, health_);
+  hasPrior_ = plantNoise_->predict(F_, P_, prior_, scratch_);
+}
+
+int ErrorEkfFe::updateWithReadings(const Measurement& measurement) {
+  const int f = model_->dofCount();
+  derivatives_->compute(state_.q, state_.qp, state_.qpp, state_.t);
+  sensors_->measure(state_.q, state_.qp, state_.qpp, predicted_);
+  sensors_->jacobians(state_.q, state_.qp, state_.qpp, hq_, hqp_, hqpp_);
+  derivatives_->independentJacobians(hq_, hqp_, hqpp_, H_.leftCols(f), H_.middleCols(f, f), H_.middleCols(2 * f, f));
+  sensors_->innovation(measurement.values, predicted_, innovation_);
+  const int applied = update_->apply(P_, H_, innovation_, variance_, measurement.available, dx_, health_);
+  (this->*keepState_)();
+  return applied;
+}
+
+void ErrorEkfFe::keepAbsoluteState() {
+  // X⁻ = [z; ż; z̈] of the multibody step, X⁺ = X⁻ + Kν (the white plant noise: no prior).
+  const auto& ind = model_->independentIndices();
+  const Eigen::Index f = model_->dofCount();
+  for (Eigen::Index k = 0; k < f; ++k) {
+    const auto j = static_cast<Eigen::Index>(ind[static_cast<std::size_t>(k)]);
+    absolutePrior_[k] = state_.q[j];
+    absolutePrior_[f + k] = state_.qp[j];
+    absolutePrior_[2 * f + k] = state_.qpp[j];
   }
-  if (!isPositiveDefinite(P_, scratch_)) ++health_.notPositiveDefinite;
+  throughAbsoluteState(absolutePrior_, dx_, absolutePosterior_);
+}
+
+void ErrorEkfFe::correct(const Measurement& measurement) {
+  const int f = model_->dofCount();
+  const auto& ind = model_->independentIndices();
   // Corrections: position and velocity on the manifold, acceleration through the force.
   gather(state_.qp, ind, zp_);
   zp_ += dx_.segment(f, f);
@@ -130,7 +169,9 @@ void ErrorEkfFe::step(const Measurement& measurement) {
     const auto position = kinematics_->solvePosition(state_.q);
     if (!position.converged) ++health_.nonConvergedIterations;
   } else {
-    if (measurement.any()) {
+    // A noise state's prior corrects even without readings: R at the prediction then.
+    if (!measurement.any() && hasPrior_) derivatives_->computeVelocityLevel(state_.q, state_.qp, state_.t, nullptr);
+    if (measurement.any() || hasPrior_) {
       dq_.noalias() = derivatives_->R() * dx_.head(f);
       state_.q += dq_;
     }

@@ -32,6 +32,13 @@
 #include "diekf_pm.hpp"
 #endif
 
+#if defined(HAVE_MBOBS_FILTER_ERROREKF_EJ) && defined(HAVE_MBOBS_FILTER_DIRECT_EEKF_FJ) && \
+    defined(HAVE_MBOBS_FILTER_DIRECT_EEKF_FE) && defined(HAVE_MBOBS_FILTER_AERROREKF) &&  \
+    defined(HAVE_MBOBS_FILTER_ERROREKF_SHAPING)
+#define MBOBS_TEST_ERROREKF_FAMILY 1
+#include "error_ekf_family.hpp"
+#endif
+
 #include "support/malloc_counter.hpp"
 
 namespace {
@@ -68,6 +75,9 @@ std::vector<Candidate> candidates() {
 #endif
 #ifdef HAVE_MBOBS_FILTER_DIEKFPM
   out.push_back({"DIEKFpm", [] { return std::make_unique<mbobs::filters::DiekfPm>(); }});
+#endif
+#ifdef MBOBS_TEST_ERROREKF_FAMILY
+  for (const auto& member : testing::errorEkfFamily()) out.push_back({member.name, member.make});
 #endif
   return out;
 }

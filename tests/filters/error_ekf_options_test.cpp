@@ -108,8 +108,8 @@ TEST_CASE("errorEKF: excluded DOFs leave the error state and follow the dynamics
     setup.parameters = {{"penalty", 1e10}, {"formulation", "matrixr"}};
     CHECK_THROWS_WITH(bad.initialize(setup), Catch::Contains("penalty") && Catch::Contains("matrixr"));
     // The transition's refresh paces the dynamic transition only.
-    setup.parameters = {{"transition", "exact"}};
-    CHECK_THROWS_WITH(bad.initialize(setup), Catch::Contains("\"kinematic\" or \"dynamic\""));
+    setup.parameters = {{"transition", "implicit"}};
+    CHECK_THROWS_WITH(bad.initialize(setup), Catch::Contains("\"kinematic\", \"dynamic\" or \"exact\", got \"implicit\""));
     setup.parameters = {{"sensitivity_refresh_steps", 2}};
     CHECK_THROWS_WITH(bad.initialize(setup), Catch::Contains("sensitivity_refresh_steps") && Catch::Contains("quasi_static_dofs"));
     setup.parameters = {{"transition", "dynamic"}, {"sensitivity_refresh_steps", -3}};

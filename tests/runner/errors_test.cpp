@@ -287,7 +287,7 @@ TEST_CASE("errors: an errorEKF penalty that is not positive, or not for ALI3-P; 
 
 TEST_CASE("errors: an errorEKF transition out of its choices, a refresh without a linearisation or below 1, quasi_static_dofs without excluded DOFs", "[runner][errors]") {
   refused(errorEkfWith({{"transition", "linear"}}),
-          {kErrorEkfAt, "parameters/transition: expected \"kinematic\" or \"dynamic\", got \"linear\""});
+          {kErrorEkfAt, "parameters/transition: expected \"kinematic\", \"dynamic\" or \"exact\", got \"linear\""});
   refused(errorEkfWith({{"sensitivity_refresh_steps", 5}}),
           {kErrorEkfAt, "parameters/sensitivity_refresh_steps: expected no sensitivity_refresh_steps without \"transition\": "
                "\"dynamic\" or quasi_static_dofs (it paces their linearisation), got one"});

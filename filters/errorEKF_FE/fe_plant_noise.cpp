@@ -1,0 +1,21 @@
+#include "fe_plant_noise.hpp"
+
+namespace mbobs::filters {
+
+FePlantNoise::~FePlantNoise() = default;
+
+void WhitePlantNoise::initialize(int dofs, double transitionNoiseZpp, Eigen::MatrixXd&) {
+  const int f = dofs;
+  Qd_ = Eigen::MatrixXd::Zero(3 * f, 3 * f);
+  Qd_.diagonal().segment(2 * f, f).setConstant(transitionNoiseZpp);
+}
+
+bool WhitePlantNoise::predict(const Eigen::MatrixXd& F, Eigen::MatrixXd& P, Eigen::VectorXd&,
+                              Eigen::MatrixXd& scratch) {
+  scratch.noalias() = F * P;
+  P.noalias() = scratch * F.transpose();
+  P += Qd_;
+  return false;
+}
+
+}  // namespace mbobs::filters

@@ -1,0 +1,5 @@
+add_library(mbobs_filter_errorEKF_shaping STATIC shaped_plant_noise.cpp)
+target_include_directories(mbobs_filter_errorEKF_shaping PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mbobs_filter_errorEKF_shaping PUBLIC mbobs_filter_errorEKF_FE PRIVATE mbobs_warnings)
+set_target_properties(mbobs_filter_errorEKF_shaping PROPERTIES CXX_VISIBILITY_PRESET hidden)
+mbobs_add_plugin(mbobs_errorEKF_shaping SOURCES plugin.cpp LIBRARIES mbobs_filter_errorEKF_shaping)
