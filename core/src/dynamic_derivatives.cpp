@@ -9,6 +9,13 @@ DynamicDerivatives::DynamicDerivatives(const Model& model)
   const int f = model.dofCount();
   M_.resize(n, n);
   model.massMatrix(Eigen::VectorXd::Zero(n), M_);
+  constantMass_ = model.hasConstantMassMatrix();
+  if (!constantMass_) {
+    Mshift_.resize(n, n);
+    qpp_.resize(n);
+    qShift_.resize(n);
+    dMqpp_.resize(n);
+  }
   K_.resize(n, n);
   C_.resize(n, n);
   phiqDot_.resize(m, n);
@@ -45,13 +52,11 @@ DynamicDerivatives::~DynamicDerivatives() = default;
 
 void DynamicDerivatives::compute(ConstVectorRef q, ConstVectorRef qp, double t,
                                  ConstVectorRef extraForce) {
-  if (!model_.hasConstantMassMatrix())
-    throw InputError("model '" + model_.name() +
-                     "': the full-Jacobian dynamic derivatives assume a constant mass matrix");
   const int f = model_.dofCount();
   kinematics_.setTime(t);
   kinematics_.setConfiguration(q);
   const auto& R = kinematics_.R();
+  if (!constantMass_) model_.massMatrix(q, M_);
   model_.forces(q, qp, t, Q_);
   Q_ += extraForce;
   model_.forceJacobians(q, qp, t, K_, C_);
@@ -119,6 +124,26 @@ void DynamicDerivatives::compute(ConstVectorRef q, ConstVectorRef qp, double t,
     work_f_.noalias() -= dMbar_ * zpp_;
     reducedSolver_->solve(work_f_, work_f2_);
     dzppDz_.col(i) = work_f2_;
+  }
+  if (!constantMass_) addMassDerivativeTerm(q, R);
+}
+
+void DynamicDerivatives::addMassDerivativeTerm(ConstVectorRef q, const Eigen::MatrixXd& R) {
+  // ∂Q̄/∂q_k's −Rᵀ ∂M/∂q_k S c and ∂M̄/∂z_i's Rᵀ ∂M/∂z_i R z̈ together: −M̄⁻¹ Rᵀ (∂M/∂z_i) q̈.
+  constexpr double h = 1e-6;
+  qpp_ = Sc_;
+  qpp_.noalias() += R * zpp_;
+  for (Eigen::Index i = 0; i < R.cols(); ++i) {
+    qShift_ = q + h * R.col(i);
+    model_.massMatrix(qShift_, Mshift_);
+    dMqpp_.noalias() = Mshift_ * qpp_;
+    qShift_ = q - h * R.col(i);
+    model_.massMatrix(qShift_, Mshift_);
+    dMqpp_.noalias() -= Mshift_ * qpp_;
+    dMqpp_ /= 2.0 * h;
+    work_f_.noalias() = R.transpose() * dMqpp_;
+    reducedSolver_->solve(work_f_, work_f2_);
+    dzppDz_.col(i) -= work_f2_;
   }
 }
 

@@ -18,9 +18,6 @@ void ErrorEkf::initialize(const FilterSetup& setup) {
       withFixedOptions(setup.parameters, variant_.fixed, parametersLocation(), name(), "errorEKF");
   const auto options =
       ErrorEkfOptions::read(parameters, parametersLocation(), *model_, NoiseParameters::defaultsFor(name(), *model_));
-  if (options.transition == ErrorEkfOptions::Transition::exact && !model_->hasConstantMassMatrix())
-    throw InputError(parametersLocation() + "/transition: \"exact\" needs a model with a constant mass matrix (its "
-                     "dynamic derivatives leave out ∂M/∂q); '" + model_->name() + "' has a configuration-dependent one");
   resolved_ = options.resolved();
   chooseStrategies(options);
   makeSolvers(options);

@@ -35,7 +35,7 @@
 /// | "exact": the toolbox's mbeEstimatorIncrManifold_full_jac (errorEKF_EJ): the exact ∂z̈/∂z,
 /// ∂z̈/∂ż of the matrix-R dynamics (DynamicDerivatives) at the previous corrected estimate, before
 /// the multibody step, at every step, F = [I + Δt²/2·A_z, Δt·I + Δt²/2·A_ż; Δt·A_z, I + Δt·A_ż]
-/// (full_jacobian_transition.hpp); a model with a constant mass matrix and no excluded_dofs).
+/// (full_jacobian_transition.hpp); no excluded_dofs).
 /// On a vehicle the chassis speed and the wheel spins are tied by the tyres' slip stiffness
 /// (a mode of about a millisecond); with the kinematic F their errors are independent and each
 /// correction changes the slip, "dynamic" corrects them together), "quasi_static_dofs" (names

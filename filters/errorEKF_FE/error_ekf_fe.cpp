@@ -48,7 +48,7 @@ void ErrorEkfFe::initialize(const FilterSetup& setup) {
   const auto options = ErrorEkfFeOptions::read(
       setup.parameters, parametersLocation(), NoiseParameters::defaultsFor(name(), *model_),
       [this](JsonReader& reader) { plantNoise_->read(reader, *model_, name()); });
-  requireConstantMassMatrix();
+  constantMass_ = model_->hasConstantMassMatrix();
   positionProblemCorrection_ = options.positionProblemCorrection;
   resolved_ = options.resolved();
   plantNoise_->writeTo(resolved_);
@@ -179,6 +179,7 @@ void ErrorEkfFe::correct(const Measurement& measurement) {
   }
   kinematics_->solveVelocity(zp_, state_.qp);
   const auto& R = kinematics_->R();
+  if (!constantMass_) model_->massMatrix(state_.q, M_);  // M̄ at the corrected q
   MR_.noalias() = M_ * R;
   reducedMass_.noalias() = R.transpose() * MR_;
   force_.noalias() = reducedMass_ * dx_.segment(2 * f, f);

@@ -8,7 +8,10 @@
 /// eval_dzpp_dposvel) at the previous estimate:
 ///   F = [I + Δt²/2·A_z, Δt·I + Δt²/2·A_ż, Δt²/2·I; Δt·A_z, I + Δt·A_ż, Δt·I; 0, 0, I],
 /// plant noise diag(0, 0, transition_noise_zpp) per step. Parameters as errorEKF (init_var_z,
-/// init_var_zp, init_var_zpp, transition_noise_zpp, "formulation", "correction").
+/// init_var_zp, init_var_zpp, transition_noise_zpp, "formulation", "correction"). On a model with
+/// a configuration-dependent mass matrix (a vehicle) M̄ = RᵀM(q)R is evaluated at every corrected
+/// q, so the force estimate enters through the same generalized-force path, and the transition's
+/// derivatives include ∂M/∂q (DynamicDerivatives).
 /// Its variants (their plugins' folders) replace the plant noise (fe_plant_noise.hpp: AerrorEKF,
 /// errorEKF_shaping) or keep the absolute state [z; ż; z̈] (Direct_eEKF_FE, absolute_state.hpp).
 #include <functional>
@@ -71,6 +74,7 @@ private:
   bool absoluteState_ = false;
   std::unique_ptr<FePlantNoise> plantNoise_;
   bool positionProblemCorrection_ = false;
+  bool constantMass_ = true;  // else M is evaluated at every correction
   bool hasPrior_ = false;  // this step's prior δX⁻ is non-zero (a noise state)
   std::unique_ptr<TimeStepper> stepper_;
   std::unique_ptr<KinematicDerivatives> derivatives_;

@@ -2,7 +2,7 @@
 # filter, created by name from the build tree's plugins, which are built first).
 # The acceleration sensitivity is tested through errorEKF's static library.
 target_link_libraries(${MBOBS_TEST_TARGET} PRIVATE mbobs_runner mbobs_filter_errorEKF)
-foreach(plugin mbobs_vehicle mbobs_errorEKF mbobs_gps mbobs_imu mbobs_wheel_encoder)
+foreach(plugin mbobs_vehicle mbobs_errorEKF mbobs_errorEKF_FE mbobs_gps mbobs_imu mbobs_wheel_encoder)
   add_dependencies(${MBOBS_TEST_TARGET} ${plugin})
 endforeach()
 target_compile_definitions(${MBOBS_TEST_TARGET} PRIVATE MBOBS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,8 +1,11 @@
 #pragma once
 /// Derivatives of the matrix-R independent accelerations z̈ = M̄⁻¹ Q̄ (M̄ = RᵀMR,
 /// Q̄ = Rᵀ(Q − M S c)) with respect to z and ż along the manifold (the toolbox's
-/// eval_dzpp_dposvel), used by the errorEKF variants with a full transition Jacobian. Assumes a
-/// constant mass matrix (the linkages); a q-dependent M needs the ∂M/∂q terms, not included here.
+/// eval_dzpp_dposvel), used by the errorEKF variants with a full transition Jacobian. With a
+/// configuration-dependent mass matrix (a vehicle) M is evaluated at q and ∂z̈/∂z_i gains
+/// −M̄⁻¹ Rᵀ (∂M/∂z_i) q̈ (the ∂M/∂q terms of Q̄ and M̄ together, q̈ = R z̈ + S c), ∂M/∂z_i the
+/// derivative of M along R_i by central differences (2f evaluations of M; O(h²), h = 10⁻⁶);
+/// with a constant one M is evaluated once and that term is zero.
 #include <memory>
 
 #include <Eigen/Core>
@@ -19,7 +22,6 @@ public:
   ~DynamicDerivatives();
 
   /// Evaluate at (q, q̇, t) with `extraForce` (n) added to Q (the force errorEKF_FE estimates).
-  /// Throws InputError if the model's mass matrix is not constant.
   void compute(ConstVectorRef q, ConstVectorRef qp, double t, ConstVectorRef extraForce);
 
   const Eigen::VectorXd& accelerations() const { return zpp_; }          ///< z̈ (f)
@@ -28,7 +30,13 @@ public:
   const Eigen::MatrixXd& reducedMass() const { return reducedMass_; }    ///< M̄ = RᵀMR (f×f)
 
 private:
+  // The ∂M/∂q term of ∂z̈/∂z for a configuration-dependent M, added to dzppDz_.
+  void addMassDerivativeTerm(ConstVectorRef q, const Eigen::MatrixXd& R);
+
   const Model& model_;
+  bool constantMass_ = true;
+  Eigen::MatrixXd Mshift_;
+  Eigen::VectorXd qpp_, qShift_, dMqpp_;
   Kinematics kinematics_;
   std::unique_ptr<LinearSolver> reducedSolver_;
   Eigen::MatrixXd M_, K_, C_, phiqDot_, work_mn_, work_nn_, dScDq_, cq_, SPhiqDot_;
