@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include "acceleration_sensitivity.hpp"
+#include "matrix_r_differences.hpp"
 #include "mbobs/dynamics.hpp"
 #include "mbobs/estimation.hpp"
 #include "mbobs/index_ops.hpp"
@@ -66,38 +67,17 @@ TEST_CASE("vehicle observer: the dynamic acceleration sensitivity matches finite
   StudyFactory factory(e, false);
   const auto model = factory.filterModel(0);
   // A driving, loaded state: 1 s into the car-park drive.
-  const auto g = mbobs::simulateGroundTruth(*model, *model, e.duration, e.dt, e.truthFormulation);
-  const Eigen::Index last = static_cast<Eigen::Index>(g.truth.size()) - 1;
-  const Eigen::VectorXd q0 = g.truth.q.row(last).transpose(), qp0 = g.truth.qp.row(last).transpose();
-  const double t = g.truth.t[static_cast<std::size_t>(last)];
-  const auto& ind = model->independentIndices();
+  const auto state = mbobs_test::drivingState(*model, e);
   const int f = model->dofCount();
   mbobs::Kinematics kinematics(*model);
-  kinematics.setTime(t);
-  kinematics.setConfiguration(q0);
+  kinematics.setTime(state.t);
+  kinematics.setConfiguration(state.q);
   mbobs::filters::AccelerationSensitivity sensitivity(*model, {});
-  sensitivity.compute(q0, qp0, t, kinematics.R());
-  auto solver = mbobs::makeMatrixR(*model);
-  Eigen::VectorXd zp0(f), qpp(model->coordinateCount());
-  mbobs::gather(qp0, ind, zp0);
-  // z̈ at independent coordinates z0 + dz and velocities zp0 + dzp (position and velocity problems).
-  const auto zpp = [&](const Eigen::VectorXd& dz, const Eigen::VectorXd& dzp) {
-    Eigen::VectorXd q = q0, qp(model->coordinateCount()), out(f);
-    mbobs::scatterAdd(dz, ind, q);
-    REQUIRE(kinematics.solvePosition(q).converged);
-    kinematics.setConfiguration(q);
-    kinematics.solveVelocity(zp0 + dzp, qp);
-    solver->accelerations(q, qp, t, qpp);
-    mbobs::gather(qpp, ind, out);
-    return out;
-  };
-  const double hz = 1e-6, hzp = 1e-4;
-  Eigen::MatrixXd byPosition(f, f), byVelocity(f, f);
-  for (int j = 0; j < f; ++j) {
-    const Eigen::VectorXd e_j = Eigen::VectorXd::Unit(f, j), zero = Eigen::VectorXd::Zero(f);
-    byPosition.col(j) = (zpp(hz * e_j, zero) - zpp(-hz * e_j, zero)) / (2 * hz);
-    byVelocity.col(j) = (zpp(zero, hzp * e_j) - zpp(zero, -hzp * e_j)) / (2 * hzp);
-  }
+  sensitivity.compute(state.q, state.qp, state.t, kinematics.R());
+  const auto differences =
+      mbobs_test::matrixRDifferences(*model, state, Eigen::VectorXd::Zero(model->coordinateCount()));
+  const auto& byPosition = differences.byPosition;
+  const auto& byVelocity = differences.byVelocity;
   const double position = (sensitivity.byPosition() - byPosition).norm() / byPosition.norm();
   const double velocity = (sensitivity.byVelocity() - byVelocity).norm() / byVelocity.norm();
   INFO("relative error (Frobenius) of the first-order sensitivity: position " << position << ", velocity "

@@ -8,9 +8,7 @@
 
 #include "car_park_scenario.hpp"
 #include "mbobs/dynamic_derivatives.hpp"
-#include "mbobs/dynamics.hpp"
-#include "mbobs/index_ops.hpp"
-#include "mbobs/kinematics.hpp"
+#include "matrix_r_differences.hpp"
 #include "mbobs/registry.hpp"
 
 namespace {
@@ -29,41 +27,17 @@ TEST_CASE("vehicle observer: the exact dynamic derivatives with a configuration-
   const auto model = factory.filterModel(0);
   REQUIRE_FALSE(model->hasConstantMassMatrix());
   // A driving, loaded state 1 s into the drive, with a force at the DOFs as errorEKF_FE accumulates.
-  const auto g = mbobs::simulateGroundTruth(*model, *model, e.duration, e.dt, e.truthFormulation);
-  const Eigen::Index last = static_cast<Eigen::Index>(g.truth.size()) - 1;
-  const Eigen::VectorXd q0 = g.truth.q.row(last).transpose(), qp0 = g.truth.qp.row(last).transpose();
-  const double t = g.truth.t[static_cast<std::size_t>(last)];
+  const auto state = mbobs_test::drivingState(*model, e);
   const auto& ind = model->independentIndices();
-  const int f = model->dofCount(), n = model->coordinateCount();
-  Eigen::VectorXd extra = Eigen::VectorXd::Zero(n);
+  const int f = model->dofCount();
+  Eigen::VectorXd extra = Eigen::VectorXd::Zero(model->coordinateCount());
   for (int k = 0; k < f; ++k) extra[ind[static_cast<std::size_t>(k)]] = 50.0 * std::sin(1.0 + k);
   mbobs::DynamicDerivatives derivatives(*model);
-  derivatives.compute(q0, qp0, t, extra);
-  mbobs::Kinematics kinematics(*model);
-  kinematics.setTime(t);
-  auto solver = mbobs::makeMatrixR(*model);
-  solver->extraForce() = extra;
-  Eigen::VectorXd zp0(f), qpp(n);
-  mbobs::gather(qp0, ind, zp0);
-  const auto zpp = [&](const Eigen::VectorXd& dz, const Eigen::VectorXd& dzp) {
-    Eigen::VectorXd q = q0, qp(n), out(f);
-    mbobs::scatterAdd(dz, ind, q);
-    REQUIRE(kinematics.solvePosition(q).converged);
-    kinematics.setConfiguration(q);
-    kinematics.solveVelocity(zp0 + dzp, qp);
-    solver->accelerations(q, qp, t, qpp);
-    mbobs::gather(qpp, ind, out);
-    return out;
-  };
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(f);
-  CHECK((derivatives.accelerations() - zpp(zero, zero)).norm() < 1e-8 * (1.0 + zpp(zero, zero).norm()));
-  const double hz = 1e-6, hzp = 1e-4;
-  Eigen::MatrixXd byPosition(f, f), byVelocity(f, f);
-  for (int j = 0; j < f; ++j) {
-    const Eigen::VectorXd e_j = Eigen::VectorXd::Unit(f, j);
-    byPosition.col(j) = (zpp(hz * e_j, zero) - zpp(-hz * e_j, zero)) / (2 * hz);
-    byVelocity.col(j) = (zpp(zero, hzp * e_j) - zpp(zero, -hzp * e_j)) / (2 * hzp);
-  }
+  derivatives.compute(state.q, state.qp, state.t, extra);
+  const auto differences = mbobs_test::matrixRDifferences(*model, state, extra);
+  const auto& byPosition = differences.byPosition;
+  const auto& byVelocity = differences.byVelocity;
+  CHECK((derivatives.accelerations() - differences.zpp).norm() < 1e-8 * (1.0 + differences.zpp.norm()));
   const double position = (derivatives.byPosition() - byPosition).norm() / byPosition.norm();
   const double velocity = (derivatives.byVelocity() - byVelocity).norm() / byVelocity.norm();
   WARN("exact dynamic derivatives on the vehicle against finite differences, relative (Frobenius): position "
