@@ -6,27 +6,18 @@
 #include <nlohmann/json.hpp>
 
 #include "mbobs/json_reader.hpp"
+#include "positive_integer.hpp"
 
 namespace mbobs::filters {
 
-namespace {
-int atLeastOne(JsonReader& reader, const std::string& key, int fallback) {
-  const int value = reader.integer(key, fallback);
-  if (value < 1)
-    throw InputError(reader.locationOf(key) + ": expected an integer >= 1, got " +
-                     std::to_string(value));
-  return value;
-}
-}  // namespace
-
 CekfOptions CekfOptions::read(const nlohmann::json& parameters, const std::string& location,
-                              const NoiseParameters& noiseDefaults) {
+                              const NoiseParameters& noiseDefaults, const CekfOptions& defaults) {
   JsonReader reader(parameters, location);
-  CekfOptions o;
+  CekfOptions o = defaults;
   o.noise = NoiseParameters::read(reader, noiseDefaults);
   o.tolerance = reader.positiveNumber("tolerance", o.tolerance);
-  o.maxIterations = atLeastOne(reader, "max_iterations", o.maxIterations);
-  o.riccatiSubsteps = atLeastOne(reader, "riccati_substeps", o.riccatiSubsteps);
+  o.maxIterations = positiveInteger(reader, "max_iterations", o.maxIterations);
+  o.riccatiSubsteps = positiveInteger(reader, "riccati_substeps", o.riccatiSubsteps);
   o.exactCoupling = reader.boolean("f21_exact_coupling", o.exactCoupling);
   o.referenceInnovationSign = reader.boolean("reference_innovation_sign", o.referenceInnovationSign);
   reader.finish();
@@ -47,7 +38,8 @@ nlohmann::json CekfOptions::resolved() const {
 void Cekf::initialize(const FilterSetup& setup) {
   refuseGates(setup);
   begin(setup);
-  const auto options = CekfOptions::read(setup.parameters, parametersLocation(), NoiseParameters::defaultsFor(name(), *model_));
+  const auto options = CekfOptions::read(setup.parameters, parametersLocation(),
+                                         NoiseParameters::defaultsFor(name(), *model_), defaultOptions());
   const auto& noise = options.noise;
   tolerance_ = options.tolerance;
   maxIterations_ = options.maxIterations;
@@ -63,7 +55,7 @@ void Cekf::initialize(const FilterSetup& setup) {
   requireStdPerChannel(setup);
   for (int c = 0; c < p; ++c)
     if (!(setup.measurementStd[c] > 0.0) || !std::isfinite(setup.measurementStd[c]))
-      throw InputError("filter 'CEKF': the measurement standard deviation of channel " +
+      throw InputError("filter '" + name() + "': the measurement standard deviation of channel " +
                        std::to_string(c) + " must be a positive number (Rn⁻¹ is used)");
   resolved_ = options.resolved();
   layout_ = dofStateLayout(f);
@@ -163,13 +155,13 @@ void Cekf::evaluateInnovation(const Eigen::VectorXd& q, const Eigen::VectorXd& q
   }
 }
 
-void Cekf::linearise() {
+void Cekf::linearise(const Eigen::VectorXd& q, const Eigen::VectorXd& qp, double t) {
   const int f = model_->dofCount();
-  const auto& R = deriv_->R();  // at state_.q
+  const auto& R = deriv_->R();  // at q
   for (int i = 0; i < f; ++i) {
     auto& G = G_[static_cast<std::size_t>(i)];
     deriv_->rColumnJacobian(i, G);
-    Rdot_.col(i).noalias() = G * state_.qp;
+    Rdot_.col(i).noalias() = G * qp;
   }
   MR_.noalias() = M_ * R;
   Mbar_.noalias() = R.transpose() * MR_;
@@ -198,12 +190,17 @@ void Cekf::linearise() {
   F_.topRightCorner(f, f).diagonal().setOnes();
   F_.bottomLeftCorner(f, f) = -sol_ff_;
   // F22 = −M̄⁻¹ Rᵀ (M Ṙ + C R), C = −∂Q/∂q̇ at the previous estimate.
-  model_->forceJacobians(state_.q, state_.qp, state_.t, Kf_, Cf_);
+  model_->forceJacobians(q, qp, t, Kf_, Cf_);
   MRdot_.noalias() = M_ * Rdot_;
   MRdot_.noalias() += Cf_ * R;
   rhs_ff_.noalias() = R.transpose() * MRdot_;
   sol_ff_.noalias() = reducedLu_.solve(rhs_ff_);
   F_.bottomRightCorner(f, f) = -sol_ff_;
+}
+
+const Eigen::MatrixXd& Cekf::newtonSensorJacobian(bool current) {
+  if (!current) evaluateJacobian(qn_, qpn_, qppPrev_);
+  return Ha_;
 }
 
 void Cekf::reducedDynamics(const Eigen::VectorXd& qp) {
@@ -254,7 +251,7 @@ void Cekf::step(const Measurement& measurement) {
     evaluateJacobian(state_.q, state_.qp, state_.qpp);
   else
     deriv_->kinematics().setConfiguration(state_.q);
-  linearise();
+  linearise(state_.q, state_.qp, state_.t);
 
   // 2. Riccati equation, explicit Euler (riccati_substeps = 1: the reference).
   Pn_ = P_;
@@ -305,6 +302,7 @@ void Cekf::step(const Measurement& measurement) {
   const double twoOverDt = 2.0 / dt_;
   while (error > tolerance_ && iterations < maxIterations_) {
     ++iterations;
+    refreshNewton(iterations, k, tNext);
     for (int i = 0; i < f; ++i) Rdot_.col(i).noalias() = G_[static_cast<std::size_t>(i)] * qpn_;
     J_.setZero();
     J_.topLeftCorner(f, f).diagonal().setConstant(twoOverDt);
@@ -313,8 +311,7 @@ void Cekf::step(const Measurement& measurement) {
     J_.bottomRightCorner(f, f).noalias() = kin_->R().transpose() * MRdot_;
     J_.bottomRightCorner(f, f) += twoOverDt * Mbar_;
     if (k > 0) {
-      if (!jacobianCurrent) evaluateJacobian(qn_, qpn_, qppPrev_);
-      KH_.noalias() = K_.leftCols(k) * Ha_.topRows(k);
+      KH_.noalias() = K_.leftCols(k) * newtonSensorJacobian(jacobianCurrent).topRows(k);
       J_.topRows(f) += KH_.topRows(f);
       J_.bottomRows(f).noalias() += Mbar_ * KH_.bottomRows(f);
     }

@@ -87,11 +87,13 @@ struct CekfOptions {
   bool referenceInnovationSign = false;  ///< "reference_innovation_sign"
   /// Throws InputError naming `location` and the key.
   static CekfOptions read(const nlohmann::json& parameters, const std::string& location,
-                          const NoiseParameters& noiseDefaults);
+                          const NoiseParameters& noiseDefaults, const CekfOptions& defaults);
   nlohmann::json resolved() const;
 };
 
-class Cekf final : public FilterBase {
+/// CEKF_TR (cekf_tr.hpp) derives from it and changes the Newton iteration through the two
+/// protected hooks; CEKF's own steps never depend on them.
+class Cekf : public FilterBase {
 public:
   std::string name() const override { return "CEKF"; }
   void initialize(const FilterSetup& setup) override;
@@ -100,15 +102,24 @@ public:
   /// Newton iterations of the last step (0 if the predictor already met the tolerance).
   int lastIterations() const { return lastIterations_; }
 
-private:
+protected:
+  /// Called at the start of Newton iteration `iteration` (1, 2, ...) of a step with k readings
+  /// applied, before the Newton matrix (CEKF: nothing).
+  virtual void refreshNewton(int /*iteration*/, int /*k*/, double /*tNext*/) {}
+  /// The sensor rows H of the K·H term of the Newton matrix (CEKF: H at the iterate, evaluated
+  /// unless `current` says Ha_ already holds it).
+  virtual const Eigen::MatrixXd& newtonSensorJacobian(bool current);
+  /// The defaults of the keys other than the noise parameters (CEKF: those of CekfOptions).
+  virtual CekfOptions defaultOptions() const { return {}; }
+
   /// H (available rows, [dh/dz, dh/dż]) at (q, q̇, q̈) into Ha_.
   void evaluateJacobian(const Eigen::VectorXd& q, const Eigen::VectorXd& qp,
                         const Eigen::VectorXd& qpp);
   /// ν = ŷ − y on the available channels at (q, q̇, q̈) into nu_.
   void evaluateInnovation(const Eigen::VectorXd& q, const Eigen::VectorXd& qp,
                           const Eigen::VectorXd& qpp, const Measurement& measurement);
-  /// Transition matrix F at the previous estimate (needs deriv_ at state_.q; fills G_).
-  void linearise();
+  /// Transition matrix F at (q, q̇, t) with z̈ = zpp_ (needs deriv_'s kinematics at q; fills G_).
+  void linearise(const Eigen::VectorXd& q, const Eigen::VectorXd& qp, double t);
   /// M̄, Sc and Q̄ at the configuration of kin_ and velocity qp; Q_ must hold Q already.
   void reducedDynamics(const Eigen::VectorXd& qp);
   /// g from Xn_, Xdn_, nu_ (K_, M̄ current).

@@ -31,6 +31,15 @@
 #ifdef HAVE_MBOBS_FILTER_DIEKFPM
 #include "diekf_pm.hpp"
 #endif
+#ifdef HAVE_MBOBS_FILTER_DEKFPROJECTIONS
+#include "dekf_projections.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_DIEKFACC
+#include "diekf_acc.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_CEKF_TR
+#include "cekf_tr.hpp"
+#endif
 
 #include "support/malloc_counter.hpp"
 
@@ -68,6 +77,15 @@ std::vector<Candidate> candidates() {
 #endif
 #ifdef HAVE_MBOBS_FILTER_DIEKFPM
   out.push_back({"DIEKFpm", [] { return std::make_unique<mbobs::filters::DiekfPm>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_DEKFPROJECTIONS
+  out.push_back({"DEKFprojections", [] { return std::make_unique<mbobs::filters::DekfProjections>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_DIEKFACC
+  out.push_back({"DIEKFacc", [] { return std::make_unique<mbobs::filters::DiekfAcc>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_CEKF_TR
+  out.push_back({"CEKF_TR", [] { return std::make_unique<mbobs::filters::CekfTr>(); }});
 #endif
   return out;
 }

@@ -1,0 +1,5 @@
+add_library(mbobs_filter_CEKF_TR STATIC cekf_tr.cpp)
+target_include_directories(mbobs_filter_CEKF_TR PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mbobs_filter_CEKF_TR PUBLIC mbobs_core mbobs_filter_common mbobs_filter_CEKF PRIVATE mbobs_warnings)
+set_target_properties(mbobs_filter_CEKF_TR PROPERTIES CXX_VISIBILITY_PRESET hidden)
+mbobs_add_plugin(mbobs_CEKF_TR SOURCES plugin.cpp LIBRARIES mbobs_filter_CEKF_TR)

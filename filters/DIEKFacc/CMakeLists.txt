@@ -1,0 +1,5 @@
+add_library(mbobs_filter_DIEKFacc STATIC diekf_acc.cpp)
+target_include_directories(mbobs_filter_DIEKFacc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mbobs_filter_DIEKFacc PUBLIC mbobs_core mbobs_filter_common PRIVATE mbobs_warnings)
+set_target_properties(mbobs_filter_DIEKFacc PROPERTIES CXX_VISIBILITY_PRESET hidden)
+mbobs_add_plugin(mbobs_DIEKFacc SOURCES plugin.cpp LIBRARIES mbobs_filter_DIEKFacc)

@@ -1,0 +1,16 @@
+#include "diekf_acc.hpp"
+#include "mbobs/export_plugin.hpp"
+
+namespace {
+std::unique_ptr<mbobs::Filter> create() { return std::make_unique<mbobs::filters::DiekfAcc>(); }
+const mbobs::PluginDescriptor* describe() {
+  static const mbobs::PluginDescriptor descriptor{
+      mbobs::kPluginAbiVersion, mbobs::PluginKind::filter, "DIEKFacc", "1.0.0",
+      "Iterated EKF on [z; ż; z̈] with the model acceleration as a virtual sensor "
+      "(toolbox: mbeEstimatorDIEKFacc)",
+      nullptr, nullptr, &create};
+  return &descriptor;
+}
+}  // namespace
+
+MBOBS_EXPORT_PLUGIN(describe)
