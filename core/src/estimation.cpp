@@ -7,6 +7,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "mbobs/batch_estimator.hpp"
 #include "mbobs/kinematics.hpp"
 #include "mbobs/random.hpp"
 
@@ -140,6 +141,23 @@ EstimationResult runEstimation(const std::function<std::unique_ptr<Filter>()>& m
     const bool record = repetition == 0;
     auto filter = makeFilter();
     filter->initialize(setup);
+    std::chrono::steady_clock::duration elapsed{};
+    // A batch estimator (batch_estimator.hpp) estimates the whole run here; its steps replay.
+    auto* batch = dynamic_cast<BatchEstimator*>(filter.get());
+    if (batch) {
+      const auto start = std::chrono::steady_clock::now();
+      try {
+        batch->estimateAll(measurements);
+      } catch (const NumericalError& e) {
+        if (record) {
+          result.diverged = true;
+          result.divergedAtStep = 1;
+          result.message = e.what();
+          completed = 0;
+        }
+      }
+      elapsed += std::chrono::steady_clock::now() - start;
+    }
     const auto layout = filter->layout();
     std::vector<int> covered;    // indices into P of the estimated quantities
     std::vector<int> quantity;   // 0 = z, 1 = ż, 2 = z̈, times f plus DOF
@@ -162,13 +180,12 @@ EstimationResult runEstimation(const std::function<std::unique_ptr<Filter>()>& m
       qpp.row(0) = s.qpp.transpose();
       result.neesDimension = static_cast<int>(k);
     }
-    std::chrono::steady_clock::duration elapsed{};
-    for (Eigen::Index i = 1; i <= steps; ++i) {
+    for (Eigen::Index i = 1; i <= steps && !(batch && result.diverged); ++i) {
       const auto start = std::chrono::steady_clock::now();
       try {
         filter->step(measurements[static_cast<std::size_t>(i - 1)]);
       } catch (const NumericalError& e) {
-        elapsed += std::chrono::steady_clock::now() - start;
+        if (!batch) elapsed += std::chrono::steady_clock::now() - start;
         if (record) {
           result.diverged = true;
           result.divergedAtStep = i;
@@ -177,7 +194,7 @@ EstimationResult runEstimation(const std::function<std::unique_ptr<Filter>()>& m
         }
         break;
       }
-      elapsed += std::chrono::steady_clock::now() - start;
+      if (!batch) elapsed += std::chrono::steady_clock::now() - start;
       if (!record) continue;
       const auto& s = filter->estimate();
       if (!s.q.allFinite() || !s.qp.allFinite() || !s.qpp.allFinite()) {

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mbobs/batch_estimator.hpp"
 #include "mbobs/error.hpp"
 
 namespace mbobs::detail {
@@ -233,7 +234,8 @@ private:
   std::string plugin_;
 };
 
-class GuardedFilter final : public Filter {
+class GuardedFilter : public Filter {
+protected:
   // Defined first: its deduced return type must be known where the methods below use it.
   template <class F>
   decltype(auto) call(const char* context, F&& f) const {
@@ -277,9 +279,23 @@ public:
     return call("Filter::lastNis", [&] { return inner_->lastNis(); });
   }
 
-private:
+protected:
   std::unique_ptr<Filter> inner_;
   std::string plugin_;
+};
+
+// A batch estimator plugin keeps its BatchEstimator interface through the guard, so that
+// runEstimation still finds it.
+class GuardedBatchFilter final : public GuardedFilter, public BatchEstimator {
+public:
+  GuardedBatchFilter(std::unique_ptr<Filter> inner, std::string plugin)
+      : GuardedFilter(std::move(inner), std::move(plugin)), batch_(dynamic_cast<BatchEstimator*>(inner_.get())) {}
+  void estimateAll(const std::vector<Measurement>& readings) override {
+    call("BatchEstimator::estimateAll", [&] { batch_->estimateAll(readings); });
+  }
+
+private:
+  BatchEstimator* batch_;
 };
 
 }  // namespace
@@ -291,6 +307,8 @@ std::unique_ptr<Sensor> guardSensor(std::unique_ptr<Sensor> sensor, std::string 
   return std::make_unique<GuardedSensor>(std::move(sensor), std::move(plugin));
 }
 std::unique_ptr<Filter> guardFilter(std::unique_ptr<Filter> filter, std::string plugin) {
+  if (dynamic_cast<BatchEstimator*>(filter.get()))
+    return std::make_unique<GuardedBatchFilter>(std::move(filter), std::move(plugin));
   return std::make_unique<GuardedFilter>(std::move(filter), std::move(plugin));
 }
 

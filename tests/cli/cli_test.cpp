@@ -571,3 +571,22 @@ TEST_CASE("a signal during simulate or estimate leaves no temporary file", "[cli
     CHECK(box.files().empty());
   }
 }
+
+TEST_CASE("the batch estimator runs from the command line and refuses a malformed option", "[cli]") {
+  Sandbox box;
+  const auto ok = box.run("estimate fourbar --filter BatchMRF --sensors gyroscope:coupler --duration 0.2");
+  INFO(ok.err);
+  CHECK(ok.exitCode == 0);
+  std::ofstream(box.work / "bad.json") << R"({"sigma_position": -1})";
+  const auto bad = box.run("estimate fourbar --filter BatchMRF --sensors gyroscope:coupler --duration 0.2 "
+                           "--filter-params bad.json --out bad.csv");
+  CHECK(bad.exitCode == 2);
+  checkOneLineError(bad, "sigma_position");
+  std::ofstream(box.work / "noise.json") << R"({"transition_noise_zpp": 0.5})";
+  const auto noise = box.run("estimate fourbar --filter BatchMRF --sensors gyroscope:coupler --duration 0.2 "
+                             "--filter-params noise.json --out noise.csv");
+  CHECK(noise.exitCode == 2);
+  checkOneLineError(noise, "transition_noise_zpp");
+  CHECK_FALSE(fs::exists(box.work / "bad.csv"));
+  CHECK_FALSE(fs::exists(box.work / "noise.csv"));
+}

@@ -4,7 +4,8 @@ foreach(lib mbobs_model_fourbar mbobs_model_fivebar
             mbobs_sensor_velocity mbobs_sensor_angle
             mbobs_filter_errorEKF mbobs_filter_errorEKF_FE mbobs_filter_DEKF mbobs_filter_UKF
             mbobs_filter_CEKF mbobs_filter_SCKF mbobs_filter_DIEKFpm
-            mbobs_filter_DEKFprojections mbobs_filter_DIEKFacc mbobs_filter_CEKF_TR)
+            mbobs_filter_DEKFprojections mbobs_filter_DIEKFacc mbobs_filter_CEKF_TR
+            mbobs_filter_BatchMRF)
   if(TARGET ${lib})
     target_link_libraries(${MBOBS_TEST_TARGET} PRIVATE ${lib})
     string(TOUPPER ${lib} upper)

@@ -1,0 +1,5 @@
+add_library(mbobs_filter_BatchMRF STATIC batch_mrf.cpp)
+target_include_directories(mbobs_filter_BatchMRF PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mbobs_filter_BatchMRF PUBLIC mbobs_core mbobs_filter_common mbobs_filter_DEKF PRIVATE mbobs_warnings)
+set_target_properties(mbobs_filter_BatchMRF PROPERTIES CXX_VISIBILITY_PRESET hidden)
+mbobs_add_plugin(mbobs_BatchMRF SOURCES plugin.cpp LIBRARIES mbobs_filter_BatchMRF)
