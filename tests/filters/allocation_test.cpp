@@ -31,6 +31,15 @@
 #ifdef HAVE_MBOBS_FILTER_DIEKFPM
 #include "diekf_pm.hpp"
 #endif
+#ifdef HAVE_MBOBS_FILTER_DEKFPROJECTIONS
+#include "dekf_projections.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_DIEKFACC
+#include "diekf_acc.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_CEKF_TR
+#include "cekf_tr.hpp"
+#endif
 
 #if defined(HAVE_MBOBS_FILTER_ERROREKF_EJ) && defined(HAVE_MBOBS_FILTER_DIRECT_EEKF_FJ) && \
     defined(HAVE_MBOBS_FILTER_DIRECT_EEKF_FE) && defined(HAVE_MBOBS_FILTER_AERROREKF) &&  \
@@ -78,6 +87,15 @@ std::vector<Candidate> candidates() {
 #endif
 #ifdef MBOBS_TEST_ERROREKF_FAMILY
   for (const auto& member : testing::errorEkfFamily()) out.push_back({member.name, member.make});
+#endif
+#ifdef HAVE_MBOBS_FILTER_DEKFPROJECTIONS
+  out.push_back({"DEKFprojections", [] { return std::make_unique<mbobs::filters::DekfProjections>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_DIEKFACC
+  out.push_back({"DIEKFacc", [] { return std::make_unique<mbobs::filters::DiekfAcc>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_CEKF_TR
+  out.push_back({"CEKF_TR", [] { return std::make_unique<mbobs::filters::CekfTr>(); }});
 #endif
   return out;
 }
