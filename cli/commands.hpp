@@ -32,6 +32,8 @@ Command addPluginsCommand(CLI::App& parent);
 Command addEstimateCommand(CLI::App& parent);
 /// `mbobs run FILE.json --out DIR`: a whole study from an experiment file (runner/).
 Command addRunCommand(CLI::App& parent);
+/// `mbobs tune FILE.json --filter NAME --sensor-set SET --out DIR`: a filter's noise searched.
+Command addTuneCommand(CLI::App& parent);
 /// `mbobs validate FILE.json...`: checks experiment files without running them.
 Command addValidateCommand(CLI::App& parent);
 /// `mbobs merge DIR... --out DIR`: combines shard folders of `mbobs run --shard K/N`.

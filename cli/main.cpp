@@ -78,7 +78,8 @@ int run(int argc, char** argv) {
 
   setCommandLine(argc, argv);
   const std::vector<Command> commands{addSimulateCommand(app), addEstimateCommand(app),
-                                      addRunCommand(app),      addValidateCommand(app),
+                                      addRunCommand(app),      addTuneCommand(app),
+                                      addValidateCommand(app),
                                       addMergeCommand(app),    addRecordLogCommand(app),
                                       addPluginsCommand(app)};
   refuseEmptyValues(app);

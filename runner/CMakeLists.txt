@@ -7,7 +7,16 @@ add_library(mbobs_runner STATIC ${MBOBS_RUNNER_SOURCES})
 target_include_directories(mbobs_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 find_package(Threads REQUIRED)
-target_link_libraries(mbobs_runner PUBLIC mbobs_core Threads::Threads PRIVATE mbobs_warnings)
+# `mbobs tune` searches with NLopt (Debian: libnlopt-cxx-dev, whose config names the library
+# NLopt::nlopt_cxx; a plain NLopt build names it NLopt::nlopt). Only its C API and the header
+# nlopt.hpp are used, which both provide.
+find_package(NLopt 2.7 CONFIG REQUIRED)
+if(TARGET NLopt::nlopt_cxx)
+  set(MBOBS_NLOPT_TARGET NLopt::nlopt_cxx)
+else()
+  set(MBOBS_NLOPT_TARGET NLopt::nlopt)
+endif()
+target_link_libraries(mbobs_runner PUBLIC mbobs_core Threads::Threads PRIVATE mbobs_warnings ${MBOBS_NLOPT_TARGET})
 
 # What the manifest records about the build: the compiler's flags for this build type, the
 # commit at configure time (the program asks git again at run time, from the source folder).

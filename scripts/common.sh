@@ -21,6 +21,7 @@ MBOBS_PACKAGES=(build-essential cmake ccache libeigen3-dev libsuitesparse-dev li
 # and libFuzzer.
 MBOBS_FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
 MBOBS_PACKAGES+=(libqhull-dev)  # the vehicle terrain: Delaunay triangulation of surveys (Qhull)
+MBOBS_PACKAGES+=(libnlopt-cxx-dev)  # mbobs tune: derivative-free global and local search (NLopt)
 # scripts/identify-tyres and its test: least squares (SciPy) on arrays (NumPy), Debian's Python 3.
 MBOBS_PACKAGES+=(python3-numpy python3-scipy)
 # And for scripts/test only (not scripts/run): the recipes of docs/cluster.md on GNU parallel and on

@@ -276,6 +276,9 @@ public:
   double lastNis() const override {
     return call("Filter::lastNis", [&] { return inner_->lastNis(); });
   }
+  std::vector<TunableParameter> tunableParameters() const override {
+    return call("Filter::tunableParameters", [&] { return inner_->tunableParameters(); });
+  }
 
 private:
   std::unique_ptr<Filter> inner_;

@@ -94,6 +94,8 @@ struct CekfOptions {
 class Cekf final : public FilterBase {
 public:
   std::string name() const override { return "CEKF"; }
+  /// The noise keys this filter reads (mbobs tune).
+  std::vector<TunableParameter> tunableParameters() const override { return NoiseParameters::tunable({"init_var_z", "init_var_zp", "transition_noise_zp", "transition_noise_zpp"}); }
   void initialize(const FilterSetup& setup) override;
   void step(const Measurement& measurement) override;
   Eigen::VectorXd lastInnovation() const override;

@@ -42,6 +42,8 @@ namespace mbobs::filters {
 class Dekf final : public FilterBase {
 public:
   std::string name() const override { return "DEKF"; }
+  /// The noise keys this filter reads (mbobs tune).
+  std::vector<TunableParameter> tunableParameters() const override { return NoiseParameters::tunable(NoiseParameters::dofStateKeys()); }
   void initialize(const FilterSetup& setup) override;
   void step(const Measurement& measurement) override;
   Eigen::VectorXd lastInnovation() const override;

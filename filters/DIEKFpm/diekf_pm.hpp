@@ -71,6 +71,8 @@ namespace mbobs::filters {
 class DiekfPm final : public FilterBase {
 public:
   std::string name() const override { return "DIEKFpm"; }
+  /// The noise keys this filter reads (mbobs tune).
+  std::vector<TunableParameter> tunableParameters() const override { return FullStateOptions::tunable(); }
   void initialize(const FilterSetup& setup) override;
   void step(const Measurement& measurement) override;
   Eigen::VectorXd lastInnovation() const override { return innovation_.head(appliedChannels_); }

@@ -73,6 +73,8 @@ namespace mbobs::filters {
 class Sckf final : public FilterBase {
 public:
   std::string name() const override { return "SCKF"; }
+  /// The noise keys this filter reads (mbobs tune).
+  std::vector<TunableParameter> tunableParameters() const override { return FullStateOptions::tunable(); }
   void initialize(const FilterSetup& setup) override;
   void step(const Measurement& measurement) override;
   double lastNis() const override {

@@ -97,6 +97,8 @@ struct UkfOptions {
 class Ukf final : public FilterBase {
 public:
   std::string name() const override { return "UKF"; }
+  /// The noise keys this filter reads (mbobs tune).
+  std::vector<TunableParameter> tunableParameters() const override { return NoiseParameters::tunable(NoiseParameters::dofStateKeys()); }
   void initialize(const FilterSetup& setup) override;
   void step(const Measurement& measurement) override;
   Eigen::VectorXd lastInnovation() const override { return nu_.head(applied_); }

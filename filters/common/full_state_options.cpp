@@ -40,3 +40,13 @@ nlohmann::json FullStateOptions::resolved(const Keys& keys) const {
 }
 
 }  // namespace mbobs::filters
+
+namespace mbobs::filters {
+
+std::vector<TunableParameter> FullStateOptions::tunable() {
+  auto out = NoiseParameters::tunable({"init_var_z", "init_var_zp", "transition_noise_zp", "transition_noise_zpp"});
+  out.push_back({"dependent_noise_variance", 1e-6, 10.0});
+  return out;
+}
+
+}  // namespace mbobs::filters

@@ -33,6 +33,9 @@ struct FullStateOptions {
   static FullStateOptions read(const nlohmann::json& parameters, const std::string& location,
                                const NoiseParameters& noiseDefaults, const Keys& keys);
   nlohmann::json resolved(const Keys& keys) const;
+  /// What `mbobs tune` may search: the noise keys the full-state prediction reads and
+  /// dependent_noise_variance in [1e-6, 10].
+  static std::vector<TunableParameter> tunable();
 };
 
 }  // namespace mbobs::filters

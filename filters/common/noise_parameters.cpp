@@ -109,6 +109,17 @@ NoiseParameters::DofState NoiseParameters::dofState(const Model& model) const {
           forDofs("transition_noise_zpp", model)};
 }
 
+std::vector<TunableParameter> NoiseParameters::tunable(const std::vector<std::string>& keys) {
+  std::vector<TunableParameter> out;
+  for (const auto& key : keys) {
+    if (std::none_of(std::begin(keyFields), std::end(keyFields), [&](const KeyField& kf) { return key == kf.key; }))
+      throw std::logic_error("NoiseParameters::tunable: unknown key " + key);
+    const bool variance = key.rfind("init_var_", 0) == 0;
+    out.push_back({key, variance ? 1e-8 : 1e-6, variance ? 10.0 : 1e4});
+  }
+  return out;
+}
+
 void NoiseParameters::writeTo(nlohmann::json& out) const {
   for (const auto& kf : keyFields) out[kf.key] = this->*kf.field;
   for (const auto& entry : perDof) {

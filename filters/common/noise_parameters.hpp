@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "mbobs/json_reader.hpp"
+#include "mbobs/filter.hpp"
 #include "mbobs/model.hpp"
 #include "mbobs/plant_noise.hpp"  // vanLoanPlantNoise, which the DOF-state filters build from these
 
@@ -55,6 +56,10 @@ struct NoiseParameters {
     Eigen::VectorXd initVarZ, initVarZp, qa, qb;
   };
   DofState dofState(const Model& model) const;
+  /// `keys` as parameters `mbobs tune` may search, with their bounds (log scale): initial
+  /// variances init_var_* in [1e-8, 10] (squared units of the coordinates), PSDs
+  /// transition_noise_* in [1e-6, 1e4]; wide enough to hold every tuning the studies use.
+  static std::vector<TunableParameter> tunable(const std::vector<std::string>& keys);
   /// Scalars as numbers; per-DOF keys as objects (with "default"), so the result reads back.
   void writeTo(nlohmann::json& out) const;
 };

@@ -95,6 +95,8 @@ public:
   void resetPhaseTimes() { phases_ = {}; }
 
   std::string name() const override { return "errorEKF"; }
+  /// The noise keys this filter reads (mbobs tune).
+  std::vector<TunableParameter> tunableParameters() const override { return NoiseParameters::tunable(NoiseParameters::dofStateKeys()); }
   void initialize(const FilterSetup& setup) override;
   void step(const Measurement& measurement) override;
   Eigen::VectorXd lastInnovation() const override { return update_->appliedInnovation(); }

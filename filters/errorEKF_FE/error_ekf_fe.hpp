@@ -34,6 +34,8 @@ struct ErrorEkfFeOptions {
 class ErrorEkfFe final : public FilterBase {
 public:
   std::string name() const override { return "errorEKF_FE"; }
+  /// The noise keys this filter reads (mbobs tune).
+  std::vector<TunableParameter> tunableParameters() const override { return NoiseParameters::tunable({"init_var_z", "init_var_zp", "init_var_zpp", "transition_noise_zpp"}); }
   void initialize(const FilterSetup& setup) override;
   void step(const Measurement& measurement) override;
   Eigen::VectorXd lastInnovation() const override { return update_->appliedInnovation(); }

@@ -223,23 +223,43 @@ bool sameFigures(const DofFigures& a, const DofFigures& b) {
 
 }  // namespace
 
-StudyResult runStudy(const Experiment& e, const std::vector<RunSpec>& specs, const StudyOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  const StudyFactory factory(e, options.referenceTuning);
+struct StudySession::State {
+  const Experiment& e;
+  StudyFactory factory;
   std::optional<ReplayLog> replay;
-  if (e.log.enabled) {
-    const auto truth = factory.truthModel();
-    const auto bad = factory.filterModel(0);
-    replay = readReplayLog(factory, *truth, *bad);
+  std::unique_ptr<GroundTruthCache> cache;
+  State(const Experiment& experiment, bool referenceTuning) : e(experiment), factory(experiment, referenceTuning) {
+    if (e.log.enabled) {
+      const auto truth = factory.truthModel();
+      const auto bad = factory.filterModel(0);
+      replay = readReplayLog(factory, *truth, *bad);
+    }
+    cache = std::make_unique<GroundTruthCache>(factory, e.modelErrors.size(), replay ? &*replay : nullptr);
   }
-  const ReplayLog* log = replay ? &*replay : nullptr;
+};
+
+StudySession::StudySession(const Experiment& experiment, bool referenceTuning)
+    : state_(std::make_unique<State>(experiment, referenceTuning)) {}
+StudySession::~StudySession() = default;
+
+StudyResult runStudy(const Experiment& e, const std::vector<RunSpec>& specs, const StudyOptions& options) {
+  StudySession session(e, options.referenceTuning);
+  return session.run(specs, options);
+}
+
+StudyResult StudySession::run(const std::vector<RunSpec>& specs, const StudyOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const Experiment& e = state_->e;
+  const StudyFactory& factory = state_->factory;
+  const ReplayLog* log = state_->replay ? &*state_->replay : nullptr;
   const bool scored = log == nullptr || log->hasTruth;
-  GroundTruthCache cache(factory, e.modelErrors.size(), log);
+  GroundTruthCache& cache = *state_->cache;
   StudyResult study;
   study.jobs = std::max(1, options.jobs);
-  const bool timedInline = study.jobs == 1 || options.parallelTiming;
+  const bool timedInline = study.jobs == 1 || options.parallelTiming || !options.timed;
   const bool concurrent = options.parallelTiming && study.jobs > 1 && specs.size() > 1;
-  study.timingMode = concurrent ? "parallel" : "sequential";
+  study.timingMode = !options.timed ? "none" : concurrent ? "parallel" : "sequential";
+  const int timingRepetitions = options.timed ? e.timingRepetitions : 1;
   study.runs.reserve(specs.size());
   for (const auto& spec : specs) study.runs.push_back(labelled(e, factory, spec));
 
@@ -258,7 +278,7 @@ StudyResult runStudy(const Experiment& e, const std::vector<RunSpec>& specs, con
     try {
       const GroundTruth* groundTruth = nullptr;
       OutputHistory outputHistory;
-      const auto result = execute(factory, cache, log, r.spec, timedInline ? e.timingRepetitions : 1, history,
+      const auto result = execute(factory, cache, log, r.spec, timedInline ? timingRepetitions : 1, history,
                                   &groundTruth, &r, &outputHistory);
       r.scored = scored;
       if (scored) {
@@ -276,7 +296,7 @@ StudyResult runStudy(const Experiment& e, const std::vector<RunSpec>& specs, con
         r.status = RunStatus::diverged;
         r.divergedAtStep = static_cast<long long>(result.divergedAtStep);
         r.message = result.message;
-      } else if (timedInline) {
+      } else if (timedInline && options.timed) {
         r.usPerStep = result.microsecondsPerStep;
         r.realTimeFactor = result.realTimeFactor;
         r.timingRepetitions = e.timingRepetitions;
@@ -297,7 +317,7 @@ StudyResult runStudy(const Experiment& e, const std::vector<RunSpec>& specs, con
       r.message = "an exception that is not a std::exception";
     }
     r.done = true;
-    report(timedInline ? "accuracy+timing" : "accuracy", specs.size(), r);
+    report(timedInline && options.timed ? "accuracy+timing" : "accuracy", specs.size(), r);
   });
 
   // Pass 2: cost, one run at a time, nothing else running.
@@ -325,7 +345,7 @@ StudyResult runStudy(const Experiment& e, const std::vector<RunSpec>& specs, con
 
   for (auto& r : study.runs) {
     if (!r.done) study.complete = false;
-    else if (r.status == RunStatus::ok && !r.usPerStep) {
+    else if (options.timed && r.status == RunStatus::ok && !r.usPerStep) {
       study.complete = false;
       if (r.message.empty()) r.message = "not timed: the study was interrupted";
     }

@@ -1,4 +1,5 @@
 #include "mbobs/runner/report.hpp"
+#include "report_text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -33,14 +34,8 @@ struct Cell {
 using Key = std::tuple<int, int, int>;  // model error, sensor set, filter
 constexpr double kPi = 3.14159265358979323846;
 
-std::string fmt(double x) {
-  char buffer[32];
-  if (!std::isfinite(x)) return "n/a";
-  if (x != 0.0 && (std::abs(x) < 1e-3 || std::abs(x) >= 1e5)) std::snprintf(buffer, sizeof buffer, "%.3g", x);
-  else if (std::abs(x) >= 100) std::snprintf(buffer, sizeof buffer, "%.0f", x);
-  else std::snprintf(buffer, sizeof buffer, "%.3g", x);
-  return buffer;
-}
+using report_text::fmt;
+using report_text::md;
 
 std::string ratio(double a, double b) {
   char buffer[32];
@@ -48,17 +43,6 @@ std::string ratio(double a, double b) {
   if (std::isfinite(r) && r >= 100) std::snprintf(buffer, sizeof buffer, "%.0f", r);
   else std::snprintf(buffer, sizeof buffer, "%.2g", r);
   return buffer;
-}
-
-/// Markdown table text: '|' escaped.
-std::string md(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    if (c == '|') out += "\\|";
-    else if (c == '\n') out += ' ';
-    else out += c;
-  }
-  return out;
 }
 
 std::map<Key, Cell> summarise(const std::vector<RunResult>& runs) {

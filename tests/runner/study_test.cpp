@@ -328,25 +328,8 @@ TEST_CASE("Ctrl-C stops between runs, writes what finished, marks it incomplete,
   study["repetitions"] = 60;  // 240 short runs, a few seconds in all
   study["timing_repetitions"] = 1;
   box.write("long.json", study);
-  const std::string out = (box.capture / "progress").string();
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    if (::chdir(box.work.c_str()) != 0) ::_exit(127);
-    std::FILE* f = std::freopen(out.c_str(), "w", stdout);
-    std::FILE* g = std::freopen((box.capture / "err").c_str(), "w", stderr);
-    if (f == nullptr || g == nullptr) ::_exit(127);
-    const std::string path = program();
-    ::execl(path.c_str(), path.c_str(), "run", "long.json", "--out", "out", "--jobs", "1", static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  // Wait for the third finished run, then interrupt.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (!contains(readFile(out), "[3/") && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  ::kill(pid, SIGINT);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
+  // Interrupted after the third finished run.
+  const int status = interruptWhen(box, {"run", "long.json", "--out", "out", "--jobs", "1"}, "[3/", 20, SIGINT);
   INFO(readFile(box.capture / "err"));
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 130);

@@ -1,9 +1,14 @@
 #include "support.hpp"
 
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
+#include <thread>
 #include <fstream>
 #include <sstream>
 
@@ -17,6 +22,32 @@ std::string program() {
     if (fs::exists(candidate)) return candidate.string();
   }
   return MBOBS_TEST_PROGRAM;
+}
+
+int interruptWhen(const Sandbox& box, const std::vector<std::string>& arguments, const std::string& text,
+                  int seconds, int signal) {
+  const std::string out = (box.capture / "progress").string();
+  const std::string err = (box.capture / "err").string();
+  const std::string path = program();
+  std::vector<char*> argv{const_cast<char*>(path.c_str())};
+  for (const auto& argument : arguments) argv.push_back(const_cast<char*>(argument.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    if (::chdir(box.work.c_str()) != 0) ::_exit(127);
+    if (std::freopen(out.c_str(), "w", stdout) == nullptr || std::freopen(err.c_str(), "w", stderr) == nullptr)
+      ::_exit(127);
+    ::execv(path.c_str(), argv.data());
+    ::_exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+  while (!contains(readFile(out), text) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ::kill(pid, signal);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return status;
 }
 
 std::string sourceDir() {

@@ -40,6 +40,12 @@ struct Sandbox {
   std::vector<std::string> files(const fs::path& folder = {}) const;
 };
 
+/// `mbobs <arguments>` started in box.work without waiting (stdout to box.capture/progress,
+/// stderr to box.capture/err); when box.capture/progress holds `text` (or after `seconds`), sends
+/// `signal` and returns the exit status (waitpid).
+int interruptWhen(const Sandbox& box, const std::vector<std::string>& arguments, const std::string& text,
+                  int seconds, int signal);
+
 /// A small four-bar study: `sets` of {gyro coupler, encoder crank}, filters errorEKF and DEKF,
 /// 1 s at 5 ms, 2 repetitions, 2 timing repetitions, plots off.
 nlohmann::json smallStudy();

@@ -50,6 +50,15 @@ struct FilterHealth {
   long gated = 0;                      ///< readings rejected by a Mahalanobis gate
 };
 
+/// A parameter that `mbobs tune` may search: its key in FilterSetup::parameters and the bounds of
+/// the search, which runs on a log scale (0 < lower < upper, in the key's own units). A filter
+/// lists the keys it reads whose values are noise intensities (variances, PSDs); bounds are
+/// documented with the keys (docs/tuning.md).
+struct TunableParameter {
+  std::string key;
+  double lower = 0.0, upper = 0.0;
+};
+
 class MBOBS_VISIBLE Filter {
 public:
   virtual ~Filter();
@@ -72,6 +81,8 @@ public:
   /// filter used; expected value: lastInnovation().size() for a consistent filter). NaN if the
   /// step applied no reading or the filter has no such S.
   virtual double lastNis() const { return std::numeric_limits<double>::quiet_NaN(); }
+  /// The parameters a tuner may search (empty: none). Callable before initialize().
+  virtual std::vector<TunableParameter> tunableParameters() const { return {}; }
 };
 
 }  // namespace mbobs

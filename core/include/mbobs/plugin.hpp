@@ -18,7 +18,7 @@ class Sensor;
 class Filter;
 
 /// Bump whenever PluginDescriptor or an interface in core/include/mbobs changes layout.
-inline constexpr int kPluginAbiVersion = 4;  // 2: spatial bodies, outputs, sensor reading hooks; 3: model inputs; 4: Model::hasSymmetricForceJacobians
+inline constexpr int kPluginAbiVersion = 5;  // 2: spatial bodies, outputs, sensor reading hooks; 3: model inputs; 4: Model::hasSymmetricForceJacobians; 5: Filter::tunableParameters
 
 enum class PluginKind : int { model = 1, sensor = 2, filter = 3 };
 MBOBS_VISIBLE const char* toString(PluginKind kind);

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -83,6 +84,9 @@ struct StudyOptions {
   std::function<void(const std::string& pass, std::size_t done, std::size_t total, const RunResult&)> progress;
   /// Set (e.g. by SIGINT) to stop between runs; the runs not started stay done = false.
   const std::atomic<bool>* cancel = nullptr;
+  /// false: no run is timed (once each, no timing pass; usPerStep stays absent and the study
+  /// is complete without it): the accuracy figures alone, as `mbobs tune` needs them.
+  bool timed = true;
 };
 
 struct StudyResult {
@@ -96,5 +100,23 @@ struct StudyResult {
 
 StudyResult runStudy(const Experiment& experiment, const std::vector<RunSpec>& runs,
                      const StudyOptions& options);
+
+/// Runs of one experiment again and again (`mbobs tune`): the objects' factory, a replayed log
+/// and the ground truth of each model error are made once and kept. Between calls to run()
+/// (never during one) the caller may change the experiment's filter parameters, overrides and
+/// std_scale, which the ground truth does not depend on; nothing else.
+class StudySession {
+public:
+  StudySession(const Experiment& experiment, bool referenceTuning);
+  ~StudySession();
+  StudySession(const StudySession&) = delete;
+  StudySession& operator=(const StudySession&) = delete;
+  /// As runStudy (options.referenceTuning is the session's).
+  StudyResult run(const std::vector<RunSpec>& runs, const StudyOptions& options);
+
+private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 }  // namespace mbobs::runner
