@@ -278,6 +278,9 @@ public:
   double lastNis() const override {
     return call("Filter::lastNis", [&] { return inner_->lastNis(); });
   }
+  std::vector<TunableParameter> tunableParameters() const override {
+    return call("Filter::tunableParameters", [&] { return inner_->tunableParameters(); });
+  }
 
 protected:
   std::unique_ptr<Filter> inner_;

@@ -47,6 +47,8 @@ public:
   explicit ErrorEkfFe(std::string name = "errorEKF_FE", bool absoluteState = false,
                       std::unique_ptr<FePlantNoise> plantNoise = nullptr);
   std::string name() const override { return name_; }
+  /// The noise keys this filter reads (mbobs tune).
+  std::vector<TunableParameter> tunableParameters() const override { return NoiseParameters::tunable({"init_var_z", "init_var_zp", "init_var_zpp", "transition_noise_zpp"}); }
   void initialize(const FilterSetup& setup) override;
   void step(const Measurement& measurement) override;
   Eigen::VectorXd lastInnovation() const override { return update_->appliedInnovation(); }
