@@ -9,7 +9,7 @@
 
 namespace mbobs::filters {
 namespace {
-const Names<bool> kTransitions{{"current", false}, {"previous", true}};
+const Names<bool> kForms{{"textbook", false}, {"reference", true}};
 }  // namespace
 
 void AdaptivePlantNoise::read(JsonReader& reader, const Model&, const std::string&) {
@@ -17,13 +17,13 @@ void AdaptivePlantNoise::read(JsonReader& reader, const Model&, const std::strin
   if (window_ < 1)
     throw InputError(reader.locationOf("adaptation_window") + ": expected an integer ≥ 1, got " +
                      std::to_string(window_));
-  const std::string transition = reader.string("adaptation_transition", "current");
-  previousTransition_ = chosen(reader, "adaptation_transition", transition, kTransitions);
+  const std::string form = reader.string("adaptation_form", "textbook");
+  reference_ = chosen(reader, "adaptation_form", form, kForms);
 }
 
 void AdaptivePlantNoise::writeTo(nlohmann::json& out) const {
   out["adaptation_window"] = window_;
-  out["adaptation_transition"] = nameOf(previousTransition_, kTransitions);
+  out["adaptation_form"] = nameOf(reference_, kForms);
 }
 
 void AdaptivePlantNoise::initialize(int dofs, double transitionNoiseZpp, Eigen::MatrixXd& P) {
@@ -34,15 +34,19 @@ void AdaptivePlantNoise::initialize(int dofs, double transitionNoiseZpp, Eigen::
   estimates_ = Eigen::MatrixXd::Zero(f_, window_);
   previousP_ = P;
   previousF_ = Eigen::MatrixXd::Identity(size, size);
-  stepBeforeP_ = P;
+  span_ = Eigen::MatrixXd::Identity(size, size);
+  product_.resize(size, size);
   column_.resize(size);
   updates_ = 0;
+  stepsSinceUpdate_ = 0;
   stored_ = next_ = 0;
 }
 
 bool AdaptivePlantNoise::predict(const Eigen::MatrixXd& F, Eigen::MatrixXd& P, Eigen::VectorXd&,
                                  Eigen::MatrixXd& scratch) {
-  stepBeforeP_ = P;
+  product_.noalias() = F * span_;  // Φ of the steps since the last update
+  span_ = product_;
+  ++stepsSinceUpdate_;
   scratch.noalias() = F * P;
   P.noalias() = scratch * F.transpose();
   P += Qd_;
@@ -53,13 +57,13 @@ void AdaptivePlantNoise::corrected(const Eigen::VectorXd& posterior, const Eigen
                                    const Eigen::MatrixXd& F, bool updated) {
   if (!updated) return;
   if (updates_ > 0) {
-    const Eigen::MatrixXd& Fr = previousTransition_ ? previousF_ : F;
-    const Eigen::MatrixXd& Pr = previousTransition_ ? previousP_ : stepBeforeP_;
-    // Only the δz̈ diagonal of Q̂ is kept: (F Pr Fᵀ)_ii = F_i Pr F_iᵀ, row by row.
+    const Eigen::MatrixXd& Phi = reference_ ? previousF_ : span_;
+    const double k = reference_ ? 1.0 : static_cast<double>(stepsSinceUpdate_);
+    // Only the δz̈ diagonal of Q̂ is kept: (Φ P⁺_prev Φᵀ)_ii = Φ_i P⁺_prev Φ_iᵀ, row by row.
     for (int i = 0; i < f_; ++i) {
-      const int k = 2 * f_ + i;
-      column_.noalias() = Pr * Fr.row(k).transpose();
-      estimates_(i, next_) = posterior[k] * posterior[k] + P(k, k) - Fr.row(k).dot(column_);
+      const int r = 2 * f_ + i;
+      column_.noalias() = previousP_ * Phi.row(r).transpose();
+      estimates_(i, next_) = (posterior[r] * posterior[r] + P(r, r) - Phi.row(r).dot(column_)) / k;
     }
     next_ = (next_ + 1) % window_;
     stored_ = std::min(stored_ + 1, window_);
@@ -69,6 +73,8 @@ void AdaptivePlantNoise::corrected(const Eigen::VectorXd& posterior, const Eigen
   ++updates_;
   previousP_ = P;
   previousF_ = F;
+  span_.setIdentity();
+  stepsSinceUpdate_ = 0;
 }
 
 }  // namespace mbobs::filters

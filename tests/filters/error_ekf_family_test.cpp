@@ -197,11 +197,11 @@ double adaptedNoise(const KnownNoiseRun& run, const nlohmann::json& parameters) 
 TEST_CASE("AerrorEKF's adapted plant noise converges towards the true one", "[filters][AerrorEKF]") {
   const double q = 2.5e-3;  // per-step variance of the truth's acceleration random walk (rad²/s⁴)
   const auto run = knownNoiseRun(q, 10.0, 21);
-  for (const char* transition : {"current", "previous"})
+  for (const char* form : {"textbook", "reference"})
     for (const double start : {q * 100.0, q / 100.0}) {
       const double adapted =
-          adaptedNoise(run, {{"transition_noise_zpp", start}, {"adaptation_transition", transition}});
-      WARN("AerrorEKF (" << transition << " F) from " << start << ": adapted " << adapted << " against the true "
+          adaptedNoise(run, {{"transition_noise_zpp", start}, {"adaptation_form", form}});
+      WARN("AerrorEKF (" << form << ") from " << start << ": adapted " << adapted << " against the true "
                          << q);
       CHECK(testing::withinFactor2(adapted, q));
     }
@@ -236,8 +236,8 @@ TEST_CASE("the errorEKF family's options: fixed keys, their own keys and the tun
                     Catch::Contains("expected none with \"transition\": \"exact\""));
   CHECK_THROWS_WITH(fourbar.run([] { return mbobs::filters::makeAerrorEkf(); }, {{"adaptation_window", 0}}),
                     Catch::Contains("adaptation_window: expected an integer ≥ 1, got 0"));
-  CHECK_THROWS_WITH(fourbar.run([] { return mbobs::filters::makeAerrorEkf(); }, {{"adaptation_transition", "next"}}),
-                    Catch::Contains("expected \"current\" or \"previous\", got \"next\""));
+  CHECK_THROWS_WITH(fourbar.run([] { return mbobs::filters::makeAerrorEkf(); }, {{"adaptation_form", "next"}}),
+                    Catch::Contains("expected \"textbook\" or \"reference\", got \"next\""));
   CHECK_THROWS_WITH(fourbar.run([] { return mbobs::filters::makeErrorEkfShaping(); }, {{"shaping_noise_zpp", {{"phi", 1.0}}}}),
                     Catch::Contains("'phi' is not a DOF of model"));
   CHECK_THROWS_AS(fourbar.run([] { return mbobs::filters::makeDirectEekfFe(); }, {{"adaptation_window", 5}}),
@@ -271,4 +271,34 @@ TEST_CASE("errorEKF_shaping's reference noise-state layout differs from the corr
   WARN("errorEKF_shaping five-bar, 3 s: W1 " << noise.weights().transpose());
   CHECK(noise.weights().maxCoeff() > 0.0);
   CHECK(noise.weights().maxCoeff() <= 1.0);
+}
+
+TEST_CASE("AerrorEKF's two adaptation forms agree with a reading at every step and differ between sparse readings",
+          "[filters][AerrorEKF]") {
+  const auto aerror = [] { return mbobs::filters::makeAerrorEkf(); };
+  const nlohmann::json reference = {{"adaptation_form", "reference"}};
+  testing::Protocol everyStep("fourbar", testing::kCouplerGyro, 6, 3.0);
+  // F's δz̈ rows are [0 0 I]: the δz̈ diagonal of F P Fᵀ is P's, whichever F, and k = 1.
+  CHECK(testing::sameHistory(everyStep.run(aerror, {}, true), everyStep.run(aerror, reference, true)));
+  testing::Protocol sparse("fourbar", testing::kCouplerGyro, 6, 3.0);
+  for (std::size_t i = 0; i < sparse.measurements.size(); ++i)
+    if ((i + 1) % 4 != 0) sparse.measurements[i].available.setConstant(false);
+  const auto textbook = sparse.run(aerror, {}, true), toolbox = sparse.run(aerror, reference, true);
+  INFO(testing::describe("AerrorEKF, a reading every 4th step, textbook", textbook));
+  INFO(testing::describe("AerrorEKF, a reading every 4th step, reference", toolbox));
+  CHECK_FALSE(testing::sameHistory(textbook, toolbox));
+  CHECK(testing::tracks(textbook));
+  CHECK(testing::tracks(toolbox));
+}
+
+TEST_CASE("AerrorEKF's textbook form finds the true plant noise between sparse readings too", "[filters][AerrorEKF]") {
+  const double q = 2.5e-3;
+  auto run = knownNoiseRun(q, 10.0, 21);
+  for (std::size_t i = 0; i < run.measurements.size(); ++i)
+    if ((i + 1) % 4 != 0) run.measurements[i].available.setConstant(false);
+  const double textbook = adaptedNoise(run, {{"transition_noise_zpp", q * 100.0}});
+  const double reference = adaptedNoise(run, {{"transition_noise_zpp", q * 100.0}, {"adaptation_form", "reference"}});
+  WARN("AerrorEKF, a reading every 4th step: adapted " << textbook << " (textbook), " << reference
+                                                       << " (reference) against the true " << q);
+  CHECK(testing::withinFactor2(textbook, q));
 }
