@@ -62,6 +62,15 @@
 #ifdef HAVE_MBOBS_FILTER_DIEKFPM
 #include "diekf_pm.hpp"
 #endif
+#ifdef HAVE_MBOBS_FILTER_DEKFPROJECTIONS
+#include "dekf_projections.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_CEKF_TR
+#include "cekf_tr.hpp"
+#endif
+#ifdef HAVE_MBOBS_FILTER_DIEKFACC
+#include "diekf_acc.hpp"
+#endif
 
 // ---- heap allocation counter: the one the allocation tests use --------------------------------
 #include "../tests/support/malloc_counter.hpp"
@@ -324,6 +333,17 @@ inline std::vector<FilterSpec> filters() {
 #endif
 #ifdef HAVE_MBOBS_FILTER_DIEKFPM
   out.push_back({"DIEKFpm", [] { return std::make_unique<mbobs::filters::DiekfPm>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_DEKFPROJECTIONS
+  // The class-default noise (filters/DEKFprojections: the demo's zeros make its Q zero).
+  out.push_back({"DEKFprojections", [] { return std::make_unique<mbobs::filters::DekfProjections>(); },
+                 {{"transition_noise_z", 3.0461741978670857e-4}, {"transition_noise_zp", 0.76154354946677142}}});
+#endif
+#ifdef HAVE_MBOBS_FILTER_CEKF_TR
+  out.push_back({"CEKF_TR", [] { return std::make_unique<mbobs::filters::CekfTr>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_DIEKFACC
+  out.push_back({"DIEKFacc", [] { return std::make_unique<mbobs::filters::DiekfAcc>(); }});
 #endif
   return out;
 }
