@@ -39,6 +39,13 @@ const TuneEvaluation* bestEvaluation(const TuneOutcome& o) {
   return o.search->history.empty() ? nullptr : &o.search->history[o.search->best].evaluation;
 }
 
+std::string value(double x) {
+  std::ostringstream out;
+  out.precision(4);
+  out << x;
+  return out.str();
+}
+
 /// "0.0185" or "0.0185 (1 of 3 runs failed)".
 std::string cell(const TuneEvaluation* e) {
   if (e == nullptr) return "not run";
@@ -46,16 +53,9 @@ std::string cell(const TuneEvaluation* e) {
   double worst = 0.0;
   for (const double x : e->perRun)
     if (std::isfinite(x)) worst = std::max(worst, x);
-  if (bad == 0) return fmt(e->objective) + (e->perRun.size() > 1 ? ", worst run " + fmt(worst) : std::string());
-  return (std::isfinite(e->mean) ? fmt(e->mean) + " over the others" : std::string("no figure")) + " (" +
+  if (bad == 0) return value(e->objective) + (e->perRun.size() > 1 ? ", worst run " + value(worst) : std::string());
+  return (std::isfinite(e->mean) ? value(e->mean) + " over the others" : std::string("no figure")) + " (" +
          std::to_string(bad) + " of " + std::to_string(e->runs) + " runs failed)";
-}
-
-std::string value(double x) {
-  std::ostringstream out;
-  out.precision(4);
-  out << x;
-  return out.str();
 }
 
 }  // namespace
@@ -169,7 +169,7 @@ std::string tuneReportMarkdown(const TuneOutcome& o, const std::string& plot) {
       << " evaluations; NLopt CRS2 (global, seed " << plan.options.searchSeed << ") then Subplex (local) on log10 of "
       << "each value. A run that diverges or fails adds " << fmt(kTuneFailurePenalty)
       << " times the fraction of failed runs.\n\n";
-  out << "| parameters | tuning seeds | held-out seeds |\n|---|---|---|\n";
+  out << "| parameters | " << (e.log.enabled ? "the log" : "tuning seeds") << " | held-out seeds |\n|---|---|---|\n";
   out << "| start" << (plan.options.referenceTuning ? " (the reference's tuning)" : "") << " | "
       << cell(startEvaluation(o)) << " | " << cell(o.heldOutBefore ? &*o.heldOutBefore : nullptr) << " |\n";
   out << "| tuned | " << cell(bestEvaluation(o)) << " | " << cell(o.heldOutAfter ? &*o.heldOutAfter : nullptr)
