@@ -135,7 +135,7 @@ std::string convergenceScript(const TuneOutcome& o, const std::string& data, con
     << "set output " << gnuplotString(png) << "\n"
     << "set title " << gnuplotString(title) << "\n"
     << "set xlabel 'evaluation'\nset ylabel " << gnuplotString(plan.options.objective.name() + " (log scale)") << "\n"
-    << "set logscale y\nset grid\nset key top right\n";
+    << "set logscale y\nset grid\nset key outside top center horizontal\n";
   // The evaluations with a failed run carry the penalty, decades above the others: drawn at the
   // top edge of the range of the others, so that the range shows the figures that count.
   double lo = HUGE_VAL, hi = 0.0;
