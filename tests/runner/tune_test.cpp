@@ -160,3 +160,22 @@ TEST_CASE("Ctrl-C stops tune, writes the best so far marked incomplete, exits 13
   CHECK(readJson(box.work / "out/manifest.json")["complete"] == false);
   CHECK(box.files() == std::vector<std::string>{"known.json", "out"});
 }
+
+TEST_CASE("tune counts a diverged run as a failure, never as a good score", "[runner][tune]") {
+  Sandbox box;
+  // SCKF with the reference's plant noise diverges on the five-bar coupler gyros in every seed
+  // (configs/comparison-fivebar.json, 'SCKF (reference tuning)'); its RMSE before diverging is small.
+  json study = readJson(sourceDir() + "/configs/comparison-fivebar.json");
+  study["repetitions"] = 1;
+  study["output"]["plots"] = false;
+  box.write("fivebar.json", study);
+  const auto r = box.run("tune fivebar.json --filter 'SCKF (reference tuning)' --sensor-set 'gyros couplers' "
+                         "--budget 1 --held-out 0 --out out");
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  const json tuned = readJson(box.work / "out/tuned.json");
+  CHECK(tuned["objective"]["runs"]["before"]["failed"] == 1);
+  CHECK(tuned["objective"]["runs"]["before"]["per_run"][0].is_null());
+  CHECK(tuned["objective"]["before"].get<double>() >= 1e6);
+  CHECK(contains(readFile(box.work / "out/report.md"), "(1 of 1 runs failed)"));
+}
