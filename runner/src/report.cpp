@@ -377,7 +377,8 @@ private:
         if (std::find(models.begin(), models.end(), model) == models.end()) models.push_back(model);
         const RunResult& first = *c->runs.front();
         const std::string status = first.status == RunStatus::diverged
-                                       ? "diverged at step " + std::to_string(first.divergedAtStep)
+                                       ? "diverged at step " + std::to_string(first.divergedAtStep) +
+                                             " (figures until then)"
                                        : toString(first.status);
         out_ << "| " << md(e_.filters[f].name) << " | " << md(model) << " | " << status << " |";
         referenceCells(first.outputNames, first.outputsRmse);
@@ -686,19 +687,20 @@ private:
     for (const auto& r : runs_)
       if (r.done && r.status != RunStatus::ok) list.push_back(&r);
     if (list.empty()) return;
-    out_ << "\n## Runs that did not finish\n\n| run | filter | sensor set | repetition | status | step | message |\n"
-            "|---|---|---|---|---|---|---|\n";
+    out_ << "\n## Runs that did not finish\n\n| run | filter | sensor set | repetition | status | step | "
+            "position RMSE until then | message |\n|---|---|---|---|---|---|---|---|\n";
     std::size_t shown = 0;
     for (const auto* r : list) {
       if (++shown > 40) break;
       out_ << "| " << r->spec.index << " | " << md(r->filter) << " | " << md(r->sensorSet) << " | " << r->spec.repetition
            << " | " << toString(r->status) << " | "
            << (r->divergedAtStep >= 0 ? std::to_string(r->divergedAtStep) : std::string("—")) << " | "
+           << (r->status == RunStatus::diverged && r->rmse ? fmt(r->rmse->position) : std::string("—")) << " | "
            << md(r->message) << " |\n";
     }
     if (list.size() > 40) out_ << "\n(" << list.size() - 40 << " more in results.json.)\n";
-    out_ << "\nA diverged run's RMSE (in results.json) covers the steps before the divergence; the tables show "
-            "none for it.\n";
+    out_ << "\nA diverged run has no RMSE: its figures over the steps before the divergence are results.json's "
+            "`rmse_until_divergence` (the column above) and are in none of the tables.\n";
   }
 
   void tuning() {

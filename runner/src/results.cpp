@@ -94,6 +94,13 @@ std::optional<DofFigures> figuresFromJson(const json& run, const Where& parent, 
   return f;
 }
 
+/// The figure a run of this status does not have must be null (a diverged run's RMSE is
+/// rmse_until_divergence, never rmse).
+void requireNull(const json& run, const Where& where, const char* key, const std::string& status) {
+  const json& v = member(run, where, key);
+  if (!v.is_null()) where.child(key).fail("expected null for a run of status \"" + status + "\", got " + describe(v));
+}
+
 /// A file a results folder names: a relative path below `folder` (runs/ or plots/), without
 /// "." or ".." components or control bytes, so that nothing read from a results folder can
 /// name a file outside it (the copy also checks where symbolic links lead).
@@ -165,7 +172,11 @@ json runToJson(const RunResult& r) {
   run["seed"] = r.spec.seed;
   run["dt"] = r.dt;
   run["steps"] = r.steps;
-  run["rmse"] = figuresToJson(r.rmse, r.dofNames);
+  // Only a run that reached the end has an RMSE: a diverged run's figures cover fewer steps
+  // and sort as if it had done well, so they go under a name of their own.
+  const bool diverged = r.status == RunStatus::diverged;
+  run["rmse"] = diverged ? json(nullptr) : figuresToJson(r.rmse, r.dofNames);
+  run["rmse_until_divergence"] = diverged ? figuresToJson(r.rmse, r.dofNames) : json(nullptr);
   run["uncorrected_rmse"] = figuresToJson(r.uncorrectedRmse, r.dofNames);
   run["cost"] = {{"us_per_step", optionalNumber(r.usPerStep)},
                  {"real_time_factor", optionalNumber(r.realTimeFactor)},
@@ -181,15 +192,15 @@ json runToJson(const RunResult& r) {
                    {"non_converged_iterations", r.health.nonConvergedIterations},
                    {"gated", r.health.gated}};
   if (!r.outputNames.empty()) {
-    if (r.status == RunStatus::failed || r.outputsRmse.size() != r.outputNames.size()) {
-      run["outputs_rmse"] = nullptr;
-    } else {
-      json outputs = json::object();
+    json outputs = nullptr;
+    if (r.status != RunStatus::failed && r.outputsRmse.size() == r.outputNames.size()) {
+      outputs = json::object();
       for (std::size_t j = 0; j < r.outputNames.size(); ++j)
         outputs[r.outputNames[j]] = {{"filter", finite(r.outputsRmse[j])},
                                      {"uncorrected", finite(r.outputsUncorrectedRmse[j])}};
-      run["outputs_rmse"] = outputs;
     }
+    run["outputs_rmse"] = diverged ? json(nullptr) : outputs;
+    run["outputs_rmse_until_divergence"] = diverged ? outputs : json(nullptr);
   }
   run["status"] = toString(r.status);
   run["diverged_at_step"] = r.divergedAtStep >= 0 ? json(r.divergedAtStep) : json(nullptr);
@@ -221,7 +232,14 @@ RunResult runFromJson(const json& run, const std::string& file, const std::strin
   r.dt = readNumber(member(run, where, "dt"), where.child("dt"), "a positive number of seconds");
   if (!(r.dt > 0.0)) where.child("dt").fail("expected a positive number of seconds, got " + describe(run["dt"]));
   r.steps = readCount(run, where, "steps");
-  r.rmse = figuresFromJson(run, where, "rmse", &r.dofNames);
+  const std::string status = readText(run, where, "status");
+  if (status != "ok" && status != "diverged" && status != "failed")
+    where.child("status").fail("expected \"ok\", \"diverged\" or \"failed\", got " + describe(run["status"]));
+  r.status = parseRunStatus(status);
+  const bool diverged = r.status == RunStatus::diverged;
+  const char* rmseKey = diverged ? "rmse_until_divergence" : "rmse";
+  requireNull(run, where, diverged ? "rmse" : "rmse_until_divergence", status);
+  r.rmse = figuresFromJson(run, where, rmseKey, &r.dofNames);
   r.uncorrectedRmse = figuresFromJson(run, where, "uncorrected_rmse", nullptr);
   const Where costAt = where.child("cost");
   const json& cost = member(run, where, "cost");
@@ -247,8 +265,11 @@ RunResult runFromJson(const json& run, const std::string& file, const std::strin
   r.health.notPositiveDefinite = readCount(health, healthAt, "not_positive_definite");
   r.health.nonConvergedIterations = readCount(health, healthAt, "non_converged_iterations");
   r.health.gated = readCount(health, healthAt, "gated");
-  if (const json* outputs = find(run, "outputs_rmse"); outputs != nullptr && !outputs->is_null()) {
-    const Where outputsAt = where.child("outputs_rmse");
+  const char* outputsKey = diverged ? "outputs_rmse_until_divergence" : "outputs_rmse";
+  if (find(run, "outputs_rmse") != nullptr)
+    requireNull(run, where, diverged ? "outputs_rmse" : "outputs_rmse_until_divergence", status);
+  if (const json* outputs = find(run, outputsKey); outputs != nullptr && !outputs->is_null()) {
+    const Where outputsAt = where.child(outputsKey);
     requireObject(*outputs, outputsAt, "an object of outputs or null");
     for (const auto& item : outputs->items()) {
       r.outputNames.push_back(item.key());
@@ -256,15 +277,11 @@ RunResult runFromJson(const json& run, const std::string& file, const std::strin
       r.outputsUncorrectedRmse.push_back(numberOrNan(item.value(), outputsAt.child(item.key()), "uncorrected"));
     }
   }
-  const std::string status = readText(run, where, "status");
-  if (status != "ok" && status != "diverged" && status != "failed")
-    where.child("status").fail("expected \"ok\", \"diverged\" or \"failed\", got " + describe(run["status"]));
-  r.status = parseRunStatus(status);
-  r.scored = !run["rmse"].is_null() || r.status == RunStatus::failed;
-  const json& diverged = member(run, where, "diverged_at_step");
-  r.divergedAtStep = diverged.is_null() ? -1
-                                        : readInteger(diverged, where.child("diverged_at_step"), 0, kMaxCount,
-                                                      "null or a step (a non-negative integer)");
+  r.scored = !run[rmseKey].is_null() || r.status == RunStatus::failed;
+  const json& step = member(run, where, "diverged_at_step");
+  r.divergedAtStep = step.is_null() ? -1
+                                    : readInteger(step, where.child("diverged_at_step"), 0, kMaxCount,
+                                                  "null or a step (a non-negative integer)");
   r.message = readText(run, where, "message");
   const Where filesAt = where.child("files");
   const json& files = member(run, where, "files");
@@ -287,23 +304,18 @@ json resultsToJson(const ResultsHeader& header, const std::vector<RunResult>& ru
   return out;
 }
 
-std::string resultsCsv(const std::vector<RunResult>& runs) {
-  std::vector<std::string> dofs;
+namespace {
+
+std::vector<std::string> firstNames(const std::vector<RunResult>& runs, std::vector<std::string> RunResult::*names) {
   for (const auto& r : runs)
-    if (r.done && !r.dofNames.empty()) {
-      dofs = r.dofNames;
-      break;
-    }
-  std::vector<std::string> outputs;
-  for (const auto& r : runs)
-    if (r.done && !r.outputNames.empty()) {
-      outputs = r.outputNames;
-      break;
-    }
-  std::ostringstream out;
+    if (r.done && !(r.*names).empty()) return r.*names;
+  return {};
+}
+
+void csvHeader(std::ostream& out, const std::vector<std::string>& dofs, const std::vector<std::string>& outputs) {
   out << "index,model,sensor_set,filter,filter_plugin,tuning,model_error,repetition,seed,dt,steps,"
          "status,diverged_at_step";
-  for (const char* prefix : {"rmse", "uncorrected_rmse"})
+  for (const char* prefix : {"rmse", "rmse_until_divergence", "uncorrected_rmse"})
     for (const char* quantity : {"position", "velocity", "acceleration"}) {
       out << ',' << prefix << '_' << quantity;
       for (const auto& dof : dofs) out << ',' << csvField(std::string(prefix) + "_" + quantity + "_" + dof);
@@ -312,41 +324,65 @@ std::string resultsCsv(const std::vector<RunResult>& runs) {
          "nees_dimension,nis_mean,nis_channels,health_updates,health_skipped_non_finite,"
          "health_not_positive_definite,health_non_converged_iterations,health_gated";
   for (const auto& name : outputs)
-    out << ',' << csvField("outputs_rmse_" + name + "_filter") << ',' << csvField("outputs_rmse_" + name + "_uncorrected");
+    out << ',' << csvField("outputs_rmse_" + name + "_filter") << ','
+        << csvField("outputs_rmse_until_divergence_" + name + "_filter") << ','
+        << csvField("outputs_rmse_" + name + "_uncorrected");
   out << ",message\n";
-  for (const auto& r : runs) {
-    if (!r.done) continue;
-    out << r.spec.index << ',' << csvField(r.model) << ',' << csvField(r.sensorSet) << ','
-        << csvField(r.filter) << ',' << csvField(r.filterPlugin) << ',' << (r.tuned ? "override" : "base")
-        << ',' << csvField(r.modelError) << ',' << r.spec.repetition << ',' << r.spec.seed << ','
-        << number(r.dt) << ',' << r.steps << ',' << toString(r.status) << ','
-        << (r.divergedAtStep >= 0 ? std::to_string(r.divergedAtStep) : std::string());
-    for (const auto* f : {&r.rmse, &r.uncorrectedRmse})
-      for (int q = 0; q < 3; ++q) {
-        const auto* perDof = !*f ? nullptr : q == 0 ? &(*f)->positionPerDof : q == 1 ? &(*f)->velocityPerDof
-                                                                               : &(*f)->accelerationPerDof;
-        const double mean = !*f ? NAN : q == 0 ? (*f)->position : q == 1 ? (*f)->velocity : (*f)->acceleration;
-        out << ',' << number(mean);
-        for (std::size_t j = 0; j < dofs.size(); ++j)
-          out << ',' << (perDof != nullptr && j < perDof->size() ? number((*perDof)[j]) : std::string());
-      }
-    out << ',' << number(r.usPerStep) << ',' << number(r.realTimeFactor) << ',' << r.timingRepetitions
-        << ',' << (r.timedConcurrently ? "true" : "false") << ',' << number(r.neesMean) << ','
-        << r.neesDimension << ',' << number(r.nisMean) << ',' << number(r.nisChannels) << ','
-        << r.health.updates << ',' << r.health.skippedNonFinite << ','
-        << r.health.notPositiveDefinite << ',' << r.health.nonConvergedIterations << ','
-        << r.health.gated;
-    for (const auto& name : outputs) {
-      double filter = NAN, uncorrected = NAN;
-      for (std::size_t j = 0; j < r.outputNames.size() && r.status != RunStatus::failed; ++j)
-        if (r.outputNames[j] == name && j < r.outputsRmse.size()) {
-          filter = r.outputsRmse[j];
-          uncorrected = r.outputsUncorrectedRmse[j];
-        }
-      out << ',' << number(filter) << ',' << number(uncorrected);
-    }
-    out << ',' << csvField(r.message) << '\n';
+}
+
+/// The mean and per-DOF columns of one set of figures (empty cells where there are none).
+void csvFigures(std::ostream& out, const std::optional<DofFigures>& f, std::size_t dofs) {
+  for (int q = 0; q < 3; ++q) {
+    const auto* perDof = !f ? nullptr : q == 0 ? &f->positionPerDof : q == 1 ? &f->velocityPerDof
+                                                                            : &f->accelerationPerDof;
+    const double mean = !f ? NAN : q == 0 ? f->position : q == 1 ? f->velocity : f->acceleration;
+    out << ',' << number(mean);
+    for (std::size_t j = 0; j < dofs; ++j)
+      out << ',' << (perDof != nullptr && j < perDof->size() ? number((*perDof)[j]) : std::string());
   }
+}
+
+void csvRow(std::ostream& out, const RunResult& r, const std::vector<std::string>& dofs,
+            const std::vector<std::string>& outputs) {
+  out << r.spec.index << ',' << csvField(r.model) << ',' << csvField(r.sensorSet) << ','
+      << csvField(r.filter) << ',' << csvField(r.filterPlugin) << ',' << (r.tuned ? "override" : "base")
+      << ',' << csvField(r.modelError) << ',' << r.spec.repetition << ',' << r.spec.seed << ','
+      << number(r.dt) << ',' << r.steps << ',' << toString(r.status) << ','
+      << (r.divergedAtStep >= 0 ? std::to_string(r.divergedAtStep) : std::string());
+  // As in results.json: a diverged run's figures only in the *_until_divergence columns.
+  const bool diverged = r.status == RunStatus::diverged;
+  const std::optional<DofFigures> none;
+  csvFigures(out, diverged ? none : r.rmse, dofs.size());
+  csvFigures(out, diverged ? r.rmse : none, dofs.size());
+  csvFigures(out, r.uncorrectedRmse, dofs.size());
+  out << ',' << number(r.usPerStep) << ',' << number(r.realTimeFactor) << ',' << r.timingRepetitions
+      << ',' << (r.timedConcurrently ? "true" : "false") << ',' << number(r.neesMean) << ','
+      << r.neesDimension << ',' << number(r.nisMean) << ',' << number(r.nisChannels) << ','
+      << r.health.updates << ',' << r.health.skippedNonFinite << ','
+      << r.health.notPositiveDefinite << ',' << r.health.nonConvergedIterations << ','
+      << r.health.gated;
+  for (const auto& name : outputs) {
+    double filter = NAN, uncorrected = NAN;
+    for (std::size_t j = 0; j < r.outputNames.size() && r.status != RunStatus::failed; ++j)
+      if (r.outputNames[j] == name && j < r.outputsRmse.size()) {
+        filter = r.outputsRmse[j];
+        uncorrected = r.outputsUncorrectedRmse[j];
+      }
+    out << ',' << (diverged ? std::string() : number(filter)) << ','
+        << (diverged ? number(filter) : std::string()) << ',' << number(uncorrected);
+  }
+  out << ',' << csvField(r.message) << '\n';
+}
+
+}  // namespace
+
+std::string resultsCsv(const std::vector<RunResult>& runs) {
+  const auto dofs = firstNames(runs, &RunResult::dofNames);
+  const auto outputs = firstNames(runs, &RunResult::outputNames);
+  std::ostringstream out;
+  csvHeader(out, dofs, outputs);
+  for (const auto& r : runs)
+    if (r.done) csvRow(out, r, dofs, outputs);
   return out.str();
 }
 

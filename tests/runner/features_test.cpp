@@ -255,7 +255,8 @@ TEST_CASE("model outputs: RMSE of the filter and of the uncorrected model in res
     CHECK(outputs["crank_tip_x_m"]["filter"].get<double>() < outputs["crank_tip_x_m"]["uncorrected"].get<double>());
   }
   const auto csv = lines(readFile(box.work / "out/results.csv"));
-  CHECK(contains(csv.at(0), ",outputs_rmse_crank_tip_x_m_filter,outputs_rmse_crank_tip_x_m_uncorrected,"));
+  CHECK(contains(csv.at(0), ",outputs_rmse_crank_tip_x_m_filter,outputs_rmse_until_divergence_crank_tip_x_m_filter,"
+                 "outputs_rmse_crank_tip_x_m_uncorrected,"));
   CHECK(cells(csv.at(0)).size() == cells(csv.at(1)).size());
   const std::string report = readFile(box.work / "out/report.md");
   CHECK(contains(report, "Model outputs on gyro coupler"));

@@ -115,6 +115,11 @@ TEST_CASE("errors: results folder: a value of the wrong type", "[runner][errors]
                {"s2/results.json: /runs/0/status: expected \"ok\", \"diverged\" or \"failed\", got string \"fine\""});
   mergeRefused(box, "s2", [](json& r) { r["runs"][0]["rmse"]["dofs"] = {1}; },
                {"s2/results.json: /runs/0/rmse/dofs/0: expected a string, got number 1"});
+  // A run that says it diverged cannot also carry an RMSE (nor an ok run figures until a divergence).
+  mergeRefused(box, "s2", [](json& r) { r["runs"][0]["status"] = "diverged"; },
+               {"s2/results.json: /runs/0/rmse: expected null for a run of status \"diverged\", got object"});
+  mergeRefused(box, "s2", [](json& r) { r["runs"][0]["rmse_until_divergence"] = r["runs"][0]["rmse"]; },
+               {"s2/results.json: /runs/0/rmse_until_divergence: expected null for a run of status \"ok\", got object"});
   mergeRefused(box, "s2", [](json& r) { r["runs"][0].erase("seed"); },
                {"s2/results.json: /runs/0/seed: missing required key"});
   mergeRefused(box, "s2", [](json& r) { r["runs"] = json::array({1}); },

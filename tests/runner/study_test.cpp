@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <set>
@@ -276,16 +277,50 @@ TEST_CASE("a diverging run is recorded as diverged at its step and the study goe
       CHECK(run["diverged_at_step"] == 37);
       CHECK(contains(run["message"], "non-finite"));
       CHECK(run["cost"]["us_per_step"].is_null());
-      CHECK(run["rmse"]["position"].is_number());  // over the 36 steps before
+      // No RMSE to be sorted with the runs that tracked: its figures over the 36 steps before
+      // are under their own name.
+      CHECK(run["rmse"].is_null());
+      checkFigures(run["rmse_until_divergence"], 1);
+      CHECK(run["uncorrected_rmse"]["position"].is_number());
     } else {
       CHECK(run["status"] == "ok");
       CHECK(run["diverged_at_step"].is_null());
+      CHECK(run["rmse_until_divergence"].is_null());
+      checkFigures(run["rmse"], 1);
     }
+  }
+  // results.csv: the diverged rows have empty rmse_* cells and the figure in its own column.
+  const auto csv = csvLines(box.work / "out/results.csv");
+  REQUIRE(csv.size() == 7);
+  const auto cells = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::stringstream in(line);
+    for (std::string cell; std::getline(in, cell, ',');) out.push_back(cell);
+    return out;
+  };
+  const auto header = cells(csv[0]);
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    REQUIRE(it != header.end());
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t status = column("status"), rmse = column("rmse_position");
+  const std::size_t until = column("rmse_until_divergence_position");
+  for (std::size_t i = 1; i < csv.size(); ++i) {
+    const auto row = cells(csv[i]);
+    INFO(csv[i]);
+    REQUIRE(row.size() > until);
+    CHECK(row[rmse].empty() == (row[status] == "diverged"));
+    CHECK(row[until].empty() == (row[status] != "diverged"));
   }
   const std::string report = readFile(box.work / "out/report.md");
   CHECK(contains(report, "diverged (step 37)"));
   CHECK(contains(report, "## Runs that did not finish"));
+  CHECK(contains(report, "| position RMSE until then |"));
   CHECK(contains(report, "Did not run to the end: breaks on gyro coupler (diverged at step 37)"));
+  // merge reads the diverged runs back as they were written.
+  REQUIRE(box.run("merge out --out merged").exitCode == 0);
+  CHECK(withoutTiming(readJson(box.work / "merged/results.json"))["runs"] == withoutTiming(results)["runs"]);
 }
 
 TEST_CASE("a run whose plugin throws is recorded as failed, the others complete, exit code 1", "[runner]") {

@@ -6,6 +6,7 @@
 ///               "model_error", "repetition", "seed", "dt", "steps",
 ///               "rmse": {"position", "velocity", "acceleration",
 ///                        "position_per_dof", "velocity_per_dof", "acceleration_per_dof", "dofs"},
+///               "rmse_until_divergence": {...the same...} | null,
 ///               "uncorrected_rmse": {...the same...},
 ///               "cost": {"us_per_step", "real_time_factor", "timing_repetitions", "concurrent"},
 ///               "consistency": {"nees_mean", "nees_dimension", "nis_mean"},
@@ -13,12 +14,15 @@
 ///                          "non_converged_iterations", "gated"},
 ///               "outputs_rmse": {"<output>": {"filter", "uncorrected"}} (only for a model
 ///                               with outputs; null for a failed run),
+///               "outputs_rmse_until_divergence": {...the same...} | null (beside outputs_rmse),
 ///               "status": "ok" | "diverged" | "failed", "diverged_at_step", "message",
 ///               "files": {"history", "plot"}} ] }
 ///
 /// Figures that do not exist are null (the RMSE of a failed run or of a replayed log without
 /// truth, the cost of a run that diverged, nis_mean of a filter that forms no innovation
-/// covariance).
+/// covariance). Only a run of status ok has rmse and outputs_rmse: a diverged run's figures,
+/// which cover only the steps before it diverged, are under the *_until_divergence keys
+/// (RunResult keeps them in rmse and outputsRmse either way).
 #include <string>
 #include <vector>
 
