@@ -36,6 +36,8 @@ Command addRunCommand(CLI::App& parent);
 Command addValidateCommand(CLI::App& parent);
 /// `mbobs merge DIR... --out DIR`: combines shard folders of `mbobs run --shard K/N`.
 Command addMergeCommand(CLI::App& parent);
+/// `mbobs schema [--out FILE]`: the JSON Schema of experiment files, plugin parameters included.
+Command addSchemaCommand(CLI::App& parent);
 /// `mbobs record-log FILE.json --out LOG.csv`: an experiment's truth and readings as a log.
 Command addRecordLogCommand(CLI::App& parent);
 

@@ -16,6 +16,7 @@
 #include "commands.hpp"
 #include "option_values.hpp"
 #include "mbobs/error.hpp"
+#include "mbobs/json_reader.hpp"
 #include "mbobs/registry.hpp"
 #include "mbobs/text.hpp"
 
@@ -43,6 +44,24 @@ void reportError(const std::string& message) {
 std::string helpCommand(const CLI::App& app) {
   const auto selected = app.get_subcommands();
   return selected.empty() ? "mbobs --help" : "mbobs " + selected.front()->get_name() + " --help";
+}
+
+/// The long options ("--out") of `app`, and of the subcommand given if any.
+std::vector<std::string> longOptions(CLI::App& app) {
+  std::vector<std::string> names;
+  const auto add = [&](const CLI::App& from) {
+    for (const CLI::Option* option : from.get_options())
+      for (const auto& name : option->get_lnames()) names.push_back("--" + name);
+  };
+  add(app);
+  for (const CLI::App* command : app.get_subcommands()) add(*command);
+  return names;
+}
+
+/// "; did you mean 'WORD'?" for the nearest of `candidates`, or "".
+std::string didYouMean(const std::string& word, const std::vector<std::string>& candidates) {
+  const std::string nearest = mbobs::JsonReader::nearest(word, candidates);
+  return nearest.empty() ? "" : "; did you mean '" + nearest + "'?";
 }
 
 int run(int argc, char** argv) {
@@ -80,7 +99,7 @@ int run(int argc, char** argv) {
   const std::vector<Command> commands{addSimulateCommand(app), addEstimateCommand(app),
                                       addRunCommand(app),      addValidateCommand(app),
                                       addMergeCommand(app),    addRecordLogCommand(app),
-                                      addPluginsCommand(app)};
+                                      addPluginsCommand(app),  addSchemaCommand(app)};
   refuseEmptyValues(app);
   // Set after the subcommands exist so they do not inherit it: an unknown option of a
   // subcommand falls through to here and is reported below, as is an unknown command.
@@ -91,13 +110,20 @@ int run(int argc, char** argv) {
     if (!app.get_subcommands().empty() || extras.empty() || extras.front().rfind('-', 0) == 0)
       return false;
     std::string names;
-    for (const auto& command : commands)
+    std::vector<std::string> list;
+    for (const auto& command : commands) {
       names += (names.empty() ? "" : ", ") + command.app->get_name();
-    reportError("unknown command '" + extras.front() + "'; commands: " + names +
-                " (see `mbobs --help`)");
+      list.push_back(command.app->get_name());
+    }
+    reportError("unknown command '" + extras.front() + "'" + didYouMean(extras.front(), list) + "; commands: " +
+                names + " (see `mbobs --help`)");
     return true;
   };
 
+  if (argc <= 1) {  // nothing asked: say what can be
+    std::fputs(app.help().c_str(), stdout);
+    return kExitOk;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -111,7 +137,10 @@ int run(int argc, char** argv) {
   if (!extras.empty()) {
     std::string list;
     for (const auto& extra : extras) list += (list.empty() ? "'" : ", '") + extra + "'";
-    reportError("unexpected argument" + std::string(extras.size() > 1 ? "s " : " ") + list +
+    const std::string& first = extras.front();
+    const std::string option = first.substr(0, first.find('='));
+    const std::string suggestion = option.rfind("--", 0) == 0 ? didYouMean(option, longOptions(app)) : "";
+    reportError("unexpected argument" + std::string(extras.size() > 1 ? "s " : " ") + list + suggestion +
                 " (see `" + helpCommand(app) + "`)");
     return kExitBadInput;
   }

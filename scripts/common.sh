@@ -23,6 +23,8 @@ MBOBS_FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
 MBOBS_PACKAGES+=(libqhull-dev)  # the vehicle terrain: Delaunay triangulation of surveys (Qhull)
 # scripts/identify-tyres and its test: least squares (SciPy) on arrays (NumPy), Debian's Python 3.
 MBOBS_PACKAGES+=(python3-numpy python3-scipy)
+# tests/repository/schema_test.py: every shipped config against `mbobs schema` (a real JSON Schema validator).
+MBOBS_PACKAGES+=(python3-jsonschema)
 # And for scripts/test only (not scripts/run): the recipes of docs/cluster.md on GNU parallel and on
 # a one-node Slurm (slurmctld, slurmd, munge), jq to compare the results, ss to pick free ports.
 MBOBS_CLUSTER_PACKAGES=(parallel slurm-wlm munge jq iproute2)

@@ -54,6 +54,11 @@ set_tests_properties("identification: identify-tyres recovers the tyres of a sim
 add_test(NAME "repository: no file refers to a document outside it"
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/repository/stands_alone_test.sh ${PROJECT_SOURCE_DIR})
 
+# Every shipped config is valid under `mbobs schema` (python3-jsonschema), which refuses planted mistakes.
+add_test(NAME "repository: every shipped config is valid under mbobs schema"
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repository/schema_test.py
+          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+
 # The recipes of docs/cluster.md (GNU parallel, a Slurm job array on a one-node Slurm the test
 # starts), run as written; about 30 s. Needs root, parallel, slurm-wlm, munge and jq (scripts/test
 # installs them); without them it is reported skipped. Label "cluster": ctest -LE cluster leaves

@@ -234,6 +234,10 @@ const Entry& PluginRegistry::Impl::loadFile(const std::string& requested) {
   entry.info.version = descriptor->version ? descriptor->version : "";
   entry.info.description = descriptor->description ? descriptor->description : "";
   entry.info.file = file;
+  entry.info.parameters = descriptor->parameters;
+  if (descriptor->parameters.count < 0 || (descriptor->parameters.count > 0 && descriptor->parameters.items == nullptr))
+    throw PluginError("plugin '" + entry.info.name + "' in '" + file + "': its parameter table is malformed");
+  entry.info.defaultsPerModel = descriptor->defaultsPerModel;
 
   const bool hasFactory = (entry.info.kind == PluginKind::model && descriptor->createModel) ||
                           (entry.info.kind == PluginKind::sensor && descriptor->createSensor) ||

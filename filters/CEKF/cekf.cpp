@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cekf_parameters.hpp"
 #include "mbobs/json_reader.hpp"
 
 namespace mbobs::filters {
@@ -22,6 +23,7 @@ int atLeastOne(JsonReader& reader, const std::string& key, int fallback) {
 CekfOptions CekfOptions::read(const nlohmann::json& parameters, const std::string& location,
                               const NoiseParameters& noiseDefaults) {
   JsonReader reader(parameters, location);
+  reader.declare(kCekfParameters);
   CekfOptions o;
   o.noise = NoiseParameters::read(reader, noiseDefaults);
   o.tolerance = reader.positiveNumber("tolerance", o.tolerance);

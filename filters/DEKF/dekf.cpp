@@ -1,5 +1,6 @@
 #include "dekf.hpp"
 
+#include "dekf_parameters.hpp"
 #include "mbobs/json_reader.hpp"
 
 namespace mbobs::filters {
@@ -14,6 +15,7 @@ void setIndependent(VectorRef q, const std::vector<int>& ind, ConstVectorRef z) 
 void Dekf::initialize(const FilterSetup& setup) {
   begin(setup);
   JsonReader reader(setup.parameters, parametersLocation());
+  reader.declare(kDekfParameters);
   const auto noise = NoiseParameters::read(reader, NoiseParameters::defaultsFor(name(), *model_),
                                            NoiseParameters::dofStateKeys());
   reader.finish();

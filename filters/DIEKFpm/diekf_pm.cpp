@@ -5,12 +5,13 @@
 
 #include <Eigen/Cholesky>
 
+#include "diekf_pm_parameters.hpp"
 #include "full_state_options.hpp"
 
 namespace mbobs::filters {
 namespace {
 const FullStateOptions::Keys kKeys{"max_iterations", 2000, "perfect_measurement_variance", 1e-3,
-                                   "perfect_measurement_decay", 1.0};
+                                   "perfect_measurement_decay", 1.0, kDiekfPmParameters};
 }  // namespace
 
 void DiekfPm::initialize(const FilterSetup& setup) {

@@ -5,11 +5,12 @@
 #include <Eigen/Cholesky>
 
 #include "full_state_options.hpp"
+#include "sckf_parameters.hpp"
 
 namespace mbobs::filters {
 namespace {
 const FullStateOptions::Keys kKeys{"max_constraint_iterations", 5, "constraint_noise_ratio", 0.1,
-                                   "constraint_noise_decay", 10.0};
+                                   "constraint_noise_decay", 10.0, kSckfParameters};
 }  // namespace
 
 void Sckf::initialize(const FilterSetup& setup) {

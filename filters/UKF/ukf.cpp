@@ -9,6 +9,7 @@
 
 #include "choice.hpp"
 #include "mbobs/json_reader.hpp"
+#include "ukf_parameters.hpp"
 
 namespace mbobs::filters {
 namespace {
@@ -48,6 +49,7 @@ const Names<UkfOptions::Integrator> kIntegrators{{"trapezoidal", UkfOptions::Int
 UkfOptions UkfOptions::read(const nlohmann::json& parameters, const std::string& location,
                             const NoiseParameters& noiseDefaults, int dofs) {
   JsonReader reader(parameters, location);
+  reader.declare(kUkfParameters);
   UkfOptions o;
   o.noise = NoiseParameters::read(reader, noiseDefaults, NoiseParameters::dofStateKeys());
   o.alpha = reader.positiveNumber("alpha", o.alpha);

@@ -6,7 +6,7 @@ file(READ ${PROJECT_SOURCE_DIR}/${MBOBS_TUNING_FILE} MBOBS_TUNING_JSON)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${MBOBS_TUNING_FILE})
 configure_file(shipped_tuning.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/shipped_tuning.cpp @ONLY)
 add_library(mbobs_filter_common STATIC noise_parameters.cpp demo_tuning.cpp kalman_update.cpp dof_names.cpp
-            full_state_noise.cpp full_state_options.cpp
+            full_state_noise.cpp full_state_options.cpp noise_declarations.cpp
             ${CMAKE_CURRENT_BINARY_DIR}/shipped_tuning.cpp)
 target_include_directories(mbobs_filter_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mbobs_filter_common PUBLIC mbobs_core PRIVATE mbobs_warnings)

@@ -16,8 +16,15 @@ using Names = std::initializer_list<std::pair<const char*, E>>;
 
 /// The value named `given` at `key`; throws InputError "<location>/<key>: expected \"a\", \"b\"
 /// or \"c\", got \"x\"" for any other name.
+/// A key the reader has declared (JsonReader::declare) must declare these very names.
 template <class E>
 E chosen(const JsonReader& reader, const std::string& key, const std::string& given, Names<E> names) {
+  std::string declared;
+  for (const auto& [name, value] : names) {
+    if (!declared.empty()) declared += '|';
+    declared += name;
+  }
+  reader.checkChoices(key, declared);
   std::string expected;
   std::size_t k = 0;
   for (const auto& [name, value] : names) {

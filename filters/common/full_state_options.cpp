@@ -11,6 +11,7 @@ const Names<bool> kDependentNoise{{"diagonal", false}, {"tangent", true}};
 FullStateOptions FullStateOptions::read(const nlohmann::json& parameters, const std::string& location,
                                         const NoiseParameters& noiseDefaults, const Keys& keys) {
   JsonReader reader(parameters, location);
+  reader.declare(keys.declared);
   FullStateOptions o;
   o.noise = NoiseParameters::read(reader, noiseDefaults);
   const std::string dependentNoise = reader.string("dependent_noise", "diagonal");

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "full_state_noise.hpp"
+#include "mbobs/parameters.hpp"
 #include "noise_parameters.hpp"
 
 namespace mbobs::filters {
@@ -20,6 +21,7 @@ struct FullStateOptions {
     double constraintNoiseDefault;
     const char* decay;
     double decayDefault;
+    ParameterList declared;  ///< the filter's declarations of all its keys (parameters.hpp)
   };
 
   NoiseParameters noise;

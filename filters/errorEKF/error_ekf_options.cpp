@@ -4,6 +4,7 @@
 
 #include "choice.hpp"
 #include "dof_names.hpp"
+#include "error_ekf_parameters.hpp"
 #include "mbobs/json_reader.hpp"
 
 namespace mbobs::filters {
@@ -156,6 +157,7 @@ ErrorEkfOptions ErrorEkfOptions::read(const nlohmann::json& parameters, const st
                                       const Model& model, const NoiseParameters& noiseDefaults) {
   ErrorEkfOptions o;
   JsonReader reader(parameters, location);
+  reader.declare(kErrorEkfParameters);
   const Given given = readKeys(reader, o, noiseDefaults);
   checkKeys(reader, o, given);
   resolveDofs(reader, o, model, given.heading);

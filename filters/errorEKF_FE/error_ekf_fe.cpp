@@ -2,6 +2,7 @@
 
 #include "choice.hpp"
 #include "mbobs/index_ops.hpp"
+#include "error_ekf_fe_parameters.hpp"
 #include "mbobs/json_reader.hpp"
 
 namespace mbobs::filters {
@@ -14,6 +15,7 @@ const Names<bool> kCorrections{{"first_order", false}, {"position_problem", true
 ErrorEkfFeOptions ErrorEkfFeOptions::read(const nlohmann::json& parameters, const std::string& location,
                                           const NoiseParameters& noiseDefaults) {
   JsonReader reader(parameters, location);
+  reader.declare(kErrorEkfFeParameters);
   ErrorEkfFeOptions o;
   o.noise = NoiseParameters::read(reader, noiseDefaults);
   const std::string formulation = reader.string("formulation", o.formulation);

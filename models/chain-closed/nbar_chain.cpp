@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "mbobs/json_reader.hpp"
+#include "nbar_chain_parameters.hpp"
 
 namespace mbobs::models {
 
@@ -58,6 +59,7 @@ NBarChainParameters::NBarChainParameters(int linkCount)
 
 NBarChainParameters NBarChainParameters::fromJson(const nlohmann::json& j) {
   JsonReader r(j, "nbar-chain parameters");
+  r.declare(kNBarChainParameters);
   const int links = r.integer("links", NBarChainParameters().links);
   if (links < 2 || links > kMaxLinks)
     throw InputError(r.locationOf("links") + ": expected an integer from 2 to " +

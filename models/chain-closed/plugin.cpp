@@ -1,3 +1,4 @@
+#include "nbar_chain_parameters.hpp"
 #include "mbobs/export_plugin.hpp"
 #include "nbar_chain.hpp"
 
@@ -13,9 +14,7 @@ const mbobs::PluginDescriptor* describe() {
       "nbar-chain",
       "1.0.0",
       "N-bar closed chain of parallel rods (one DOF, \"links\" a parameter), natural coordinates",
-      &create,
-      nullptr,
-      nullptr};
+      &create, nullptr, nullptr, mbobs::models::kNBarChainParameters};
   return &descriptor;
 }
 }  // namespace

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "mbobs/json_reader.hpp"
+#include "fivebar_parameters.hpp"
 
 namespace mbobs::models {
 
@@ -22,6 +23,7 @@ Eigen::Matrix<double, N, 1> fromStd(const std::vector<double>& v) {
 FiveBarParameters FiveBarParameters::fromJson(const nlohmann::json& j) {
   FiveBarParameters p;
   JsonReader r(j, "fivebar parameters");
+  r.declare(kFiveBarParameters);
   p.fixedA = fromStd<2>(r.numbers("fixed_point_A_m", toStd(p.fixedA), 2));
   p.fixedB = fromStd<2>(r.numbers("fixed_point_B_m", toStd(p.fixedB), 2));
   p.lengths = fromStd<4>(r.numbers("bar_lengths_m", toStd(p.lengths), 4));

@@ -1,4 +1,5 @@
 #include "fivebar.hpp"
+#include "fivebar_parameters.hpp"
 #include "mbobs/export_plugin.hpp"
 
 namespace {
@@ -13,9 +14,7 @@ const mbobs::PluginDescriptor* describe() {
       "fivebar",
       "1.0.0",
       "Five-bar linkage, natural coordinates + both crank angles (reference FiveBars1)",
-      &create,
-      nullptr,
-      nullptr};
+      &create, nullptr, nullptr, mbobs::models::kFiveBarParameters};
   return &descriptor;
 }
 }  // namespace

@@ -4,12 +4,14 @@
 #include <numbers>
 
 #include "mbobs/json_reader.hpp"
+#include "fourbar_parameters.hpp"
 
 namespace mbobs::models {
 
 FourBarParameters FourBarParameters::fromJson(const nlohmann::json& j) {
   FourBarParameters p;
   JsonReader r(j, "fourbar parameters");
+  r.declare(kFourBarParameters);
   const auto a = r.numbers("fixed_point_A_m", {p.fixedA.x(), p.fixedA.y()}, 2);
   const auto b = r.numbers("fixed_point_B_m", {p.fixedB.x(), p.fixedB.y()}, 2);
   p.fixedA = {a[0], a[1]};

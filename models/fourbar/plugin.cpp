@@ -1,4 +1,5 @@
 #include "fourbar.hpp"
+#include "fourbar_parameters.hpp"
 #include "mbobs/export_plugin.hpp"
 
 namespace {
@@ -10,7 +11,7 @@ const mbobs::PluginDescriptor* describe() {
   static const mbobs::PluginDescriptor descriptor{
       mbobs::kPluginAbiVersion, mbobs::PluginKind::model, "fourbar", "1.0.0",
       "Four-bar linkage, natural coordinates + crank angle (reference FourBars1)",
-      &create, nullptr, nullptr};
+      &create, nullptr, nullptr, mbobs::models::kFourBarParameters};
   return &descriptor;
 }
 }  // namespace

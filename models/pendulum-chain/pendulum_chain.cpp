@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "mbobs/json_reader.hpp"
+#include "pendulum_chain_parameters.hpp"
 
 namespace mbobs::models {
 
@@ -77,6 +78,7 @@ PendulumChainParameters::PendulumChainParameters(int linkCount)
 
 PendulumChainParameters PendulumChainParameters::fromJson(const nlohmann::json& j) {
   JsonReader r(j, "pendulum-chain parameters");
+  r.declare(kPendulumChainParameters);
   const int links = r.integer("links", PendulumChainParameters().links);
   if (links < 1 || links > kMaxLinks)
     throw InputError(r.locationOf("links") + ": expected an integer from 1 to " +

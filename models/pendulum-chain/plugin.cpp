@@ -1,3 +1,4 @@
+#include "pendulum_chain_parameters.hpp"
 #include "mbobs/export_plugin.hpp"
 #include "pendulum_chain.hpp"
 
@@ -13,9 +14,7 @@ const mbobs::PluginDescriptor* describe() {
       "pendulum-chain",
       "1.0.0",
       "Open N-link pendulum (N DOFs, \"links\" a parameter), natural coordinates + link angles",
-      &create,
-      nullptr,
-      nullptr};
+      &create, nullptr, nullptr, mbobs::models::kPendulumChainParameters};
   return &descriptor;
 }
 }  // namespace

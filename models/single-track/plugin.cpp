@@ -1,3 +1,4 @@
+#include "single_track_parameter_declarations.hpp"
 #include "mbobs/export_plugin.hpp"
 #include "single_track.hpp"
 
@@ -14,9 +15,7 @@ const mbobs::PluginDescriptor* describe() {
       "1.0.0",
       "Linear single-track (bicycle) car: one body in the plane on two axles with linear tyres, steered "
       "and fed a longitudinal acceleration from a log; spatial natural coordinates (body 'chassis'), n = 13",
-      &create,
-      nullptr,
-      nullptr};
+      &create, nullptr, nullptr, mbobs::single_track::kSingleTrackParameters};
   return &descriptor;
 }
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include "mbobs/error.hpp"
 #include "mbobs/json_reader.hpp"
+#include "single_track_parameter_declarations.hpp"
 
 namespace mbobs::single_track {
 
@@ -12,6 +13,7 @@ const std::vector<std::string>& SingleTrackParameters::inputNames() {
 
 SingleTrackParameters SingleTrackParameters::fromJson(const nlohmann::json& j, const std::string& location) {
   JsonReader r(j, location);
+  r.declare(kSingleTrackParameters);
   SingleTrackParameters p;
   p.mass = r.positiveNumber("mass_kg", p.mass);
   p.yawInertia = r.positiveNumber("yaw_inertia_kg_m2", p.yawInertia);

@@ -1,3 +1,4 @@
+#include "vehicle_parameter_declarations.hpp"
 #include "mbobs/export_plugin.hpp"
 #include "vehicle_model.hpp"
 
@@ -13,9 +14,7 @@ const mbobs::PluginDescriptor* describe() {
       "1.0.0",
       "14-DOF car (chassis, guided suspensions, steered front knuckles, tyres on a terrain) driven by a "
       "maneuver CSV; natural + relative coordinates, n = 47",
-      &create,
-      nullptr,
-      nullptr};
+      &create, nullptr, nullptr, mbobs::vehicle::kVehicleParameters};
   return &descriptor;
 }
 }  // namespace

@@ -6,6 +6,7 @@
 #include "mbobs/error.hpp"
 #include "mbobs/json_reader.hpp"
 #include "maneuver.hpp"
+#include "vehicle_parameter_declarations.hpp"
 
 namespace mbobs::vehicle {
 namespace {
@@ -55,6 +56,7 @@ const nlohmann::json& objectValue(JsonReader& r, const std::string& key) {
 
 VehicleParameters VehicleParameters::fromJson(const nlohmann::json& j, const std::string& location) {
   JsonReader r(j, location);
+  r.declare(kVehicleParameters);
   VehicleParameters p;
   p.chassisMass = r.positiveNumber("chassis_mass_kg", p.chassisMass);
   p.chassisInertia = fixedArray(r, "chassis_inertia_kg_m2", p.chassisInertia);

@@ -6,6 +6,7 @@
 // observer. mbobs::FilterBase keeps what every filter has (model, sensors, Δt, estimate,
 // covariance, layout, resolved parameters, health) and answers the Filter accessors from it;
 // mbobs::vanLoanPlantNoise builds the plant noise.
+#include <cmath>
 #include <memory>
 
 #include <Eigen/Cholesky>
@@ -19,12 +20,22 @@
 
 namespace {
 
+// Every parameter, declared once: the reader checks each read against this table, and the
+// descriptor hands it to `mbobs plugins --describe` and `mbobs schema`.
+constexpr mbobs::ParameterDeclaration kParameters[] = {
+    {"acceleration_psd", mbobs::ParameterType::positive, "[z]^2/s^3", "1.0", "",
+     "PSD of the white acceleration noise of the constant-velocity model"},
+    {"initial_variance", mbobs::ParameterType::positive, "[z]^2 and [z]^2/s^2", "0.01", "",
+     "initial variance (P0) of every DOF's position and velocity"},
+};
+
 // The options: a struct with the defaults, read strictly (unknown keys refused), written back.
 struct Options {
   double accelerationPsd = 1.0;   // "acceleration_psd", > 0
   double initialVariance = 1e-2;  // "initial_variance", > 0
   static Options read(const nlohmann::json& parameters, const std::string& location) {
     mbobs::JsonReader reader(parameters, location);
+    reader.declare(kParameters);
     Options o;
     o.accelerationPsd = reader.positiveNumber("acceleration_psd", o.accelerationPsd);
     o.initialVariance = reader.positiveNumber("initial_variance", o.initialVariance);
@@ -74,15 +85,26 @@ public:
       sensors_->jacobians(state_.q, state_.qp, state_.qpp, hq_, hqp_, hqpp_);
       kinematics_->compute(state_.q, state_.qp, state_.qpp);
       kinematics_->independentJacobians(hq_, hqp_, hqpp_, H_.leftCols(f), H_.rightCols(f), hzpp_);
-      // Use only the channels that have a reading at this step (this example allocates).
+      // Use only the channels that have a finite reading at this step (this example allocates).
+      // What it skips or cannot do is counted in health_, which the runner reports per run.
       std::vector<int> rows;
-      for (int c = 0; c < measurement.values.size(); ++c)
-        if (measurement.available[c]) rows.push_back(c);
+      for (int c = 0; c < measurement.values.size(); ++c) {
+        if (!measurement.available[c]) continue;
+        if (std::isfinite(measurement.values[c])) rows.push_back(c);
+        else ++health_.skippedNonFinite;
+      }
+      if (rows.empty()) return;
       const Eigen::MatrixXd H = H_(rows, Eigen::all);
       const Eigen::VectorXd innovation = measurement.values(rows) - y_(rows);
       Eigen::MatrixXd S = H * P_ * H.transpose();
       S.diagonal() += variance_(rows);
-      const Eigen::MatrixXd gainT = S.llt().solve(H * P_);  // Kᵀ = S⁻¹ H P
+      const Eigen::LLT<Eigen::MatrixXd> llt(S);
+      if (llt.info() != Eigen::Success) {  // S not positive definite: keep the prediction
+        ++health_.notPositiveDefinite;
+        return;
+      }
+      ++health_.updates;
+      const Eigen::MatrixXd gainT = llt.solve(H * P_);  // Kᵀ = S⁻¹ H P
       x_ += gainT.transpose() * innovation;
       P_ -= gainT.transpose() * H * P_;
       P_ = 0.5 * (P_ + P_.transpose()).eval();
@@ -113,7 +135,7 @@ const mbobs::PluginDescriptor* describe() {
   static const mbobs::PluginDescriptor descriptor{
       mbobs::kPluginAbiVersion, mbobs::PluginKind::filter, "exampleKF", "1.0.0",
       "Example out-of-tree plugin: linear constant-velocity KF on the DOFs", nullptr, nullptr,
-      &create};
+      &create, kParameters};
   return &descriptor;
 }
 

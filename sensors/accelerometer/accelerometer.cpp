@@ -1,4 +1,5 @@
 #include "accelerometer.hpp"
+#include "accelerometer_parameters.hpp"
 
 #include <cmath>
 
@@ -22,6 +23,7 @@ Accelerometer::Setup Accelerometer::readSetup(const Model& model, const nlohmann
   s.name = sensorLabel(pluginName, parameters);
   const std::string location = sensorLocation(s.name);
   JsonReader reader(parameters, location);
+  reader.declare(kAccelerometerParameters);
   const auto common = readCommonParameters(
       reader, defaultSigma, "a body of model '" + model.name() + "': " + bodyList(model));
   const auto position = reader.numbers("position_m", {0.0, 0.0}, 2);

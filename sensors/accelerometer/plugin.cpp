@@ -1,4 +1,5 @@
 #include "accelerometer.hpp"
+#include "accelerometer_parameters.hpp"
 #include "mbobs/export_plugin.hpp"
 
 namespace {
@@ -9,7 +10,7 @@ const mbobs::PluginDescriptor* describe() {
   static const mbobs::PluginDescriptor descriptor{
       mbobs::kPluginAbiVersion, mbobs::PluginKind::sensor, "accelerometer", "1.0.0",
       "One-axis accelerometer on a body: specific force along a body-fixed axis (m/s^2)",
-      nullptr, &create, nullptr};
+      nullptr, &create, nullptr, mbobs::sensors::kAccelerometerParameters};
   return &descriptor;
 }
 }  // namespace

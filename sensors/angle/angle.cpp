@@ -1,4 +1,5 @@
 #include "angle.hpp"
+#include "angle_parameters.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -20,6 +21,7 @@ Angle::Setup Angle::readSetup(const Model& model, const nlohmann::json& paramete
   s.name = sensorLabel(pluginName, parameters);
   const std::string location = sensorLocation(s.name);
   JsonReader reader(parameters, location);
+  reader.declare(kAngleParameters);
   const auto common = readCommonParameters(reader, defaultSigma, "a body of model '" + model.name() + "': " + bodyList(model));
   reader.finish();
   s.segment = PlanarSegment(findBody(model, common.attach, location));

@@ -1,4 +1,5 @@
 #include "angle.hpp"
+#include "angle_parameters.hpp"
 #include "mbobs/export_plugin.hpp"
 
 namespace {
@@ -9,7 +10,7 @@ const mbobs::PluginDescriptor* describe() {
   static const mbobs::PluginDescriptor descriptor{
       mbobs::kPluginAbiVersion, mbobs::PluginKind::sensor, "angle", "1.0.0",
       "Absolute angle of a body, first point to second, from +x (rad, in (-pi, pi])",
-      nullptr, &create, nullptr};
+      nullptr, &create, nullptr, mbobs::sensors::kAngleParameters};
   return &descriptor;
 }
 }  // namespace

@@ -1,4 +1,5 @@
 #include "body_velocity.hpp"
+#include "body_velocity_parameters.hpp"
 
 #include "sensor_support.hpp"
 
@@ -50,6 +51,7 @@ BodyVelocity::Setup BodyVelocity::readSetup(const Model& model, const nlohmann::
   s.name = sensorLabel(pluginName, parameters);
   const std::string location = sensorLocation(s.name);
   JsonReader reader(parameters, location);
+  reader.declare(kBodyVelocityParameters);
   const std::string attach = spatial::readBodyAttach(reader, model);
   // Default: the longitudinal speed alone (the one a car's speed sensor gives).
   std::vector<bool> selected = {true, false, false};

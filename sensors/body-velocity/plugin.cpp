@@ -1,4 +1,5 @@
 #include "body_velocity.hpp"
+#include "body_velocity_parameters.hpp"
 #include "mbobs/export_plugin.hpp"
 
 namespace {
@@ -9,7 +10,7 @@ const mbobs::PluginDescriptor* describe() {
   static const mbobs::PluginDescriptor descriptor{
       mbobs::kPluginAbiVersion, mbobs::PluginKind::sensor, "body_velocity", "1.0.0",
       "Velocity (m/s) of a point of a spatial body in the body's axes (a car's vx, vy)",
-      nullptr, &create, nullptr};
+      nullptr, &create, nullptr, mbobs::sensors::kBodyVelocityParameters};
   return &descriptor;
 }
 }  // namespace

@@ -1,4 +1,5 @@
 #include "encoder.hpp"
+#include "encoder_parameters.hpp"
 
 #include "sensor_support.hpp"
 
@@ -17,6 +18,7 @@ Encoder::Setup Encoder::readSetup(const Model& model, const nlohmann::json& para
   s.name = sensorLabel(pluginName, parameters);
   const std::string location = sensorLocation(s.name);
   JsonReader reader(parameters, location);
+  reader.declare(kEncoderParameters);
   const auto common = readCommonParameters(
       reader, defaultSigma,
       "a coordinate (" + coordinateList(model) + ") or a body (" + bodyList(model) + ")");

@@ -1,4 +1,5 @@
 #include "encoder.hpp"
+#include "encoder_parameters.hpp"
 #include "mbobs/export_plugin.hpp"
 
 namespace {
@@ -9,7 +10,7 @@ const mbobs::PluginDescriptor* describe() {
   static const mbobs::PluginDescriptor descriptor{
       mbobs::kPluginAbiVersion, mbobs::PluginKind::sensor, "encoder", "1.0.0",
       "Value of one coordinate, e.g. a crank angle (rad, not wrapped)",
-      nullptr, &create, nullptr};
+      nullptr, &create, nullptr, mbobs::sensors::kEncoderParameters};
   return &descriptor;
 }
 }  // namespace

@@ -1,4 +1,5 @@
 #include "gps.hpp"
+#include "gps_parameters.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -48,6 +49,7 @@ Gps::Setup Gps::readSetup(const Model& model, const nlohmann::json& parameters) 
   s.name = sensorLabel(pluginName, parameters);
   const std::string location = sensorLocation(s.name);
   JsonReader reader(parameters, location);
+  reader.declare(kGpsParameters);
   const std::string attach = spatial::readBodyAttach(reader, model);
   const auto groups = spatial::readChannelGroups(reader, "channels", groupNames());
   s.position = groups[0];

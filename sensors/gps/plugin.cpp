@@ -1,4 +1,5 @@
 #include "gps.hpp"
+#include "gps_parameters.hpp"
 #include "mbobs/export_plugin.hpp"
 
 namespace {
@@ -9,7 +10,7 @@ const mbobs::PluginDescriptor* describe() {
   static const mbobs::PluginDescriptor descriptor{
       mbobs::kPluginAbiVersion, mbobs::PluginKind::sensor, "gps", "1.0.0",
       "GNSS antenna on a spatial body: east/north position (m), velocity (m/s), course (rad)",
-      nullptr, &create, nullptr};
+      nullptr, &create, nullptr, mbobs::sensors::kGpsParameters};
   return &descriptor;
 }
 }  // namespace

@@ -1,4 +1,5 @@
 #include "gyroscope.hpp"
+#include "gyroscope_parameters.hpp"
 
 #include "sensor_support.hpp"
 
@@ -17,6 +18,7 @@ Gyroscope::Setup Gyroscope::readSetup(const Model& model, const nlohmann::json& 
   s.name = sensorLabel(pluginName, parameters);
   const std::string location = sensorLocation(s.name);
   JsonReader reader(parameters, location);
+  reader.declare(kGyroscopeParameters);
   const auto common = readCommonParameters(reader, defaultSigma, "a body of model '" + model.name() + "': " + bodyList(model));
   reader.finish();
   s.segment = PlanarSegment(findBody(model, common.attach, location));

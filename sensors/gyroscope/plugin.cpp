@@ -1,4 +1,5 @@
 #include "gyroscope.hpp"
+#include "gyroscope_parameters.hpp"
 #include "mbobs/export_plugin.hpp"
 
 namespace {
@@ -9,7 +10,7 @@ const mbobs::PluginDescriptor* describe() {
   static const mbobs::PluginDescriptor descriptor{
       mbobs::kPluginAbiVersion, mbobs::PluginKind::sensor, "gyroscope", "1.0.0",
       "Angular velocity of a body from its two points (rad/s, counter-clockwise positive)",
-      nullptr, &create, nullptr};
+      nullptr, &create, nullptr, mbobs::sensors::kGyroscopeParameters};
   return &descriptor;
 }
 }  // namespace

@@ -1,4 +1,5 @@
 #include "imu.hpp"
+#include "imu_parameters.hpp"
 
 #include "sensor_support.hpp"
 
@@ -44,6 +45,7 @@ Imu::Setup Imu::readSetup(const Model& model, const nlohmann::json& parameters) 
   s.name = sensorLabel(pluginName, parameters);
   const std::string location = sensorLocation(s.name);
   JsonReader reader(parameters, location);
+  reader.declare(kImuParameters);
   const std::string attach = spatial::readBodyAttach(reader, model);
   const auto groups = spatial::readChannelGroups(reader, "channels", groupNames());
   s.acceleration = groups[0];

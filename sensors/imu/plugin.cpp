@@ -1,4 +1,5 @@
 #include "imu.hpp"
+#include "imu_parameters.hpp"
 #include "mbobs/export_plugin.hpp"
 
 namespace {
@@ -9,7 +10,7 @@ const mbobs::PluginDescriptor* describe() {
   static const mbobs::PluginDescriptor descriptor{
       mbobs::kPluginAbiVersion, mbobs::PluginKind::sensor, "imu", "1.0.0",
       "Specific force (m/s^2) and angular velocity (rad/s) of a spatial body, in its axes",
-      nullptr, &create, nullptr};
+      nullptr, &create, nullptr, mbobs::sensors::kImuParameters};
   return &descriptor;
 }
 }  // namespace

@@ -1,4 +1,5 @@
 #include "velocity.hpp"
+#include "velocity_parameters.hpp"
 #include "mbobs/export_plugin.hpp"
 
 namespace {
@@ -9,7 +10,7 @@ const mbobs::PluginDescriptor* describe() {
   static const mbobs::PluginDescriptor descriptor{
       mbobs::kPluginAbiVersion, mbobs::PluginKind::sensor, "velocity", "1.0.0",
       "Rate of one coordinate, e.g. a crank angular velocity (rad/s)",
-      nullptr, &create, nullptr};
+      nullptr, &create, nullptr, mbobs::sensors::kVelocityParameters};
   return &descriptor;
 }
 }  // namespace

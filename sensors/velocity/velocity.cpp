@@ -1,4 +1,5 @@
 #include "velocity.hpp"
+#include "velocity_parameters.hpp"
 
 #include "sensor_support.hpp"
 
@@ -17,6 +18,7 @@ Velocity::Setup Velocity::readSetup(const Model& model, const nlohmann::json& pa
   s.name = sensorLabel(pluginName, parameters);
   const std::string location = sensorLocation(s.name);
   JsonReader reader(parameters, location);
+  reader.declare(kVelocityParameters);
   const auto common = readCommonParameters(
       reader, defaultSigma,
       "a coordinate (" + coordinateList(model) + ") or a body (" + bodyList(model) + ")");

@@ -1,3 +1,4 @@
+#include "wheel_encoder_parameters.hpp"
 #include "mbobs/export_plugin.hpp"
 #include "wheel_encoder.hpp"
 
@@ -9,7 +10,7 @@ const mbobs::PluginDescriptor* describe() {
   static const mbobs::PluginDescriptor descriptor{
       mbobs::kPluginAbiVersion, mbobs::PluginKind::sensor, "wheel_encoder", "1.0.0",
       "Hall-effect wheel angle: a coordinate counted in whole pulses of 2*pi/N (rad)",
-      nullptr, &create, nullptr};
+      nullptr, &create, nullptr, mbobs::sensors::kWheelEncoderParameters};
   return &descriptor;
 }
 }  // namespace

@@ -1,4 +1,5 @@
 #include "wheel_encoder.hpp"
+#include "wheel_encoder_parameters.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -22,6 +23,7 @@ WheelEncoder::Setup WheelEncoder::readSetup(const Model& model, const nlohmann::
   s.name = sensorLabel(pluginName, parameters);
   const std::string location = sensorLocation(s.name);
   JsonReader reader(parameters, location);
+  reader.declare(kWheelEncoderParameters);
   const std::string attach = spatial::readAttach(
       reader, "a coordinate of model '" + model.name() + "': " + coordinateList(model));
   s.pulses = reader.integer("pulses_per_revolution", defaultPulsesPerRevolution);

@@ -301,6 +301,76 @@ TEST_CASE("the --help output explains every option and exits 0", "[cli]") {
   CHECK(box.run("--version").exitCode == 0);
 }
 
+TEST_CASE("mbobs with no arguments prints the help; option and command typos get a did-you-mean", "[cli]") {
+  Sandbox box;
+  const auto bare = box.run("");
+  CHECK(bare.exitCode == 0);
+  for (const char* word : {"simulate", "plugins", "schema", "--plugins", "Exit codes"}) CHECK(contains(bare.out, word));
+  const auto option = box.run("simulate fourbar --duratoin 1");
+  CHECK(option.exitCode == 2);
+  checkOneLineError(option, "'--duratoin'; did you mean '--duration'?");
+  const auto command = box.run("simulat fourbar");
+  CHECK(command.exitCode == 2);
+  checkOneLineError(command, "unknown command 'simulat'; did you mean 'simulate'?");
+  CHECK(box.files().empty());
+}
+
+TEST_CASE("plugins --describe prints every parameter with unit, default per model, range and meaning", "[cli]") {
+  Sandbox box;
+  const auto filter = box.run("plugins --describe errorEKF");
+  INFO(filter.err);
+  REQUIRE(filter.exitCode == 0);
+  const auto rows = lines(filter.out);
+  CHECK(contains(rows.at(0), "filter errorEKF 1.0.0: Indirect error-state EKF"));
+  const auto row = [&](const std::string& key) {
+    for (const auto& line : rows)
+      if (line.rfind(key + " ", 0) == 0) return line;
+    FAIL("no row for " << key);
+    return std::string();
+  };
+  CHECK(contains(filter.out, "KEY"));
+  CHECK(contains(filter.out, "MEANING"));
+  // The shipped tuning table's defaults, per model where they differ.
+  CHECK(contains(row("transition_noise_zpp"), "[z]^2/s^3"));
+  CHECK(contains(row("transition_noise_zpp"), "fourbar 0.0916297857297023"));
+  CHECK(contains(row("transition_noise_zpp"), "fivebar 0.549778714378"));
+  CHECK(contains(row("transition_noise_zpp"), "other models 3.0461741978670"));
+  CHECK(contains(row("update"), "\"batch\""));
+  CHECK(contains(row("update"), "one of \"batch\" \"sequential\""));
+  CHECK(contains(row("penalty"), "1000000000.0"));
+  CHECK(contains(row("penalty"), "a number > 0"));
+  CHECK(contains(row("sensitivity_refresh_steps"), "an integer ≥ 1"));
+
+  const auto model = box.run("plugins --describe fourbar");
+  REQUIRE(model.exitCode == 0);
+  CHECK(contains(model.out, "model fourbar"));
+  for (const char* part : {"bar_lengths_m", "[2.0, 8.0, 5.0]", "gravity_m_s2", "m/s^2", "-9.81"})
+    CHECK(contains(model.out, part));
+
+  const auto unknown = box.run("plugins --describe errorEFK");
+  CHECK(unknown.exitCode == 2);
+  checkOneLineError(unknown, "no plugin named 'errorEFK'; did you mean 'errorEKF'?");
+}
+
+TEST_CASE("schema writes the JSON Schema of experiments with every plugin's parameters", "[cli]") {
+  Sandbox box;
+  const auto r = box.run("schema --out schema.json");
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  std::ifstream in(box.work / "schema.json");
+  const auto schema = nlohmann::json::parse(in);
+  CHECK(schema["$schema"] == "http://json-schema.org/draft-07/schema#");
+  CHECK(schema["required"].size() == 6);
+  const auto& ekf = schema["definitions"]["filter"]["errorEKF"];
+  CHECK(ekf["additionalProperties"] == false);
+  CHECK(ekf["properties"]["update"]["enum"] == nlohmann::json::array({"batch", "sequential"}));
+  CHECK(ekf["properties"]["penalty"]["exclusiveMinimum"] == 0);
+  CHECK(schema["definitions"]["model"]["vehicle"]["properties"]["chassis_mass_kg"]["default"] == 450.0);
+  CHECK(schema["definitions"]["sensor"]["gyroscope"]["properties"].contains("attach"));
+  // Standard output without --out.
+  CHECK(nlohmann::json::parse(box.run("schema").out) == schema);
+}
+
 TEST_CASE("plugins lists the model plugins of the build tree", "[cli]") {
   Sandbox box;
   const auto r = box.run("plugins");

@@ -117,12 +117,14 @@ TEST_CASE("time series: the JSON form, read strictly and written back resolved",
   CHECK(error({{"columns", json::object()}}) == "p/maneuver/file: missing required key (the CSV file)");
   CHECK(error({{"file", ""}}) == "p/maneuver/file: expected a file name, got \"\"");
   CHECK(error({{"file", "a.csv"}, {"time_orign_s", 1}}) ==
-        "p/maneuver: unknown key 'time_orign_s'; did you mean 'time_origin_s'?");
+        "p/maneuver: unknown key 'time_orign_s'; did you mean 'time_origin_s'? (valid keys: columns, file, "
+        "time_column, time_origin_s)");
   CHECK(error({{"file", "a.csv"}, {"time_origin_s", "soon"}}) ==
         "p/maneuver/time_origin_s: expected a number, got string \"soon\"");
   CHECK(error({{"file", "a.csv"}, {"time_column", ""}}) == "p/maneuver/time_column: expected a column name, got \"\"");
   CHECK(error({{"file", "a.csv"}, {"columns", {{"steer_rad", "steer"}}}}) ==
-        "p/maneuver/columns: unknown key 'steer_rad'; did you mean 'steering_rad'?");
+        "p/maneuver/columns: unknown key 'steer_rad'; did you mean 'steering_rad'? (valid keys: accel_m_s2, "
+        "steering_rad)");
   CHECK(error({{"file", "a.csv"}, {"columns", {{"steering_rad", 2}}}}) ==
         "p/maneuver/columns/steering_rad: expected a column name or null (no such signal: 0), got 2");
   CHECK(error({{"file", "a.csv"}, {"columns", {{"steering_rad", ""}}}}) ==

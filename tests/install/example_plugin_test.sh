@@ -26,8 +26,23 @@ echo "$listing"
 grep -q "exampleKF" <<< "$listing" || { echo "exampleKF not listed"; exit 1; }
 grep -q "errorEKF" <<< "$listing" || { echo "installed plugins not listed"; exit 1; }
 if "$work/prefix/bin/mbobs" estimate --help > /dev/null 2>&1; then
-  (cd "$work" && "$work/prefix/bin/mbobs" --plugins "$work/example" estimate fourbar \
+  estimated=$(cd "$work" && "$work/prefix/bin/mbobs" --plugins "$work/example" estimate fourbar \
      --filter exampleKF --sensors encoder:crank --duration 2 --out "$work/est.csv")
+  echo "$estimated"
   test -s "$work/est.csv"
+  # It reports its health: one update per step with a reading (400 steps of 5 ms), none skipped.
+  grep -q "health       updates 400, non-finite readings skipped 0, covariance not PD 0" <<< "$estimated" ||
+    { echo "exampleKF does not report its health"; exit 1; }
+  # Its parameters are declared: described, and a typo names the valid keys.
+  described=$("$work/prefix/bin/mbobs" --plugins "$work/example" plugins --describe exampleKF)
+  echo "$described"
+  grep -q "acceleration_psd .*1.0 .*a number > 0" <<< "$described" || { echo "exampleKF not described"; exit 1; }
+  echo '{"acceleration_psf": 1}' > "$work/typo.json"
+  if (cd "$work" && "$work/prefix/bin/mbobs" --plugins "$work/example" estimate fourbar --filter exampleKF \
+        --sensors encoder:crank --duration 0.1 --filter-params typo.json --out "$work/typo.csv") 2> "$work/typo.err"; then
+    echo "a parameter typo was accepted"; exit 1
+  fi
+  grep -q "did you mean 'acceleration_psd'? (valid keys: acceleration_psd, initial_variance)" "$work/typo.err" ||
+    { cat "$work/typo.err"; echo "the typo's message names no valid key"; exit 1; }
 fi
 echo "example plugin: built against the installed package and ran"

@@ -25,7 +25,8 @@ set_target_properties(mbobs_runner_fixture_outputs_model PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${MBOBS_RUNNER_FIXTURE_DIR})
 add_dependencies(${MBOBS_TEST_TARGET} mbobs mbobs_runner_fixture_scripted_filter mbobs_runner_fixture_outputs_model)
 foreach(plugin mbobs_fourbar mbobs_fivebar mbobs_pendulum_chain mbobs_planar mbobs_velocity mbobs_angle mbobs_gyroscope mbobs_encoder mbobs_accelerometer mbobs_errorEKF mbobs_CEKF
-               mbobs_DEKF mbobs_UKF mbobs_SCKF mbobs_DIEKFpm mbobs_vehicle mbobs_gps mbobs_imu mbobs_wheel_encoder)
+               mbobs_DEKF mbobs_UKF mbobs_SCKF mbobs_DIEKFpm mbobs_vehicle mbobs_gps mbobs_imu mbobs_wheel_encoder
+               mbobs_nbar_chain mbobs_single_track mbobs_body_velocity mbobs_errorEKF_FE)
   if(TARGET ${plugin})
     add_dependencies(${MBOBS_TEST_TARGET} ${plugin})
   endif()

@@ -43,7 +43,8 @@ TEST_CASE("single_track: parameters are read strictly and written back", "[singl
   CHECK(model.parameters()["mass_kg"] == 1200.0);
   CHECK_FALSE(model.parameters().contains("maneuver"));
   auto error = [](const nlohmann::json& j) { return modelErrorOf([&] { st::makeModel(j); }); };
-  CHECK(error({{"mass", 900}}) == "single_track parameters: unknown key 'mass'; did you mean 'mass_kg'?");
+  CHECK(error({{"mass", 900}}).rfind("single_track parameters: unknown key 'mass'; did you mean 'mass_kg'? (valid keys: "
+                                     "base_directory, cg_height_m,", 0) == 0);
   CHECK(error({{"mass_kg", -1}}) == "single_track parameters/mass_kg: expected a positive number, got -1.000000");
   CHECK(error({{"front_cornering_stiffness_N_rad", 0}}).find("front_cornering_stiffness_N_rad: expected a positive") !=
         std::string::npos);
@@ -51,7 +52,8 @@ TEST_CASE("single_track: parameters are read strictly and written back", "[singl
   CHECK(error({{"maneuver", ""}}) == "single_track parameters/maneuver: expected a file name, got \"\"");
   CHECK(error({{"maneuver", "/nonexistent/m.csv"}}) == "/nonexistent/m.csv: cannot open the maneuver file");
   CHECK(error({{"maneuver", {{"file", "x.csv"}, {"columns", {{"steering", "s"}}}}}}) ==
-        "single_track parameters/maneuver/columns: unknown key 'steering'");
+        "single_track parameters/maneuver/columns: unknown key 'steering' (valid keys: "
+        "longitudinal_acceleration_m_s2, steering_rad)");
 }
 
 TEST_CASE("single_track: the inputs from a maneuver, also a foreign log without an acceleration", "[single_track][inputs]") {

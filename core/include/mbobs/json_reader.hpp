@@ -10,6 +10,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "mbobs/error.hpp"
+#include "mbobs/parameters.hpp"
 
 namespace mbobs {
 
@@ -18,6 +19,15 @@ public:
   /// Throws InputError unless `object` is a JSON object (null counts as an empty object).
   JsonReader(const nlohmann::json& object, std::string location);
   ~JsonReader();
+
+  /// From now on reads against a plugin's declarations (parameters.hpp): reading a key that is
+  /// not declared, or as another type or with another default than declared, is a bug of the
+  /// plugin and throws std::logic_error; finish() names the declared keys.
+  void declare(ParameterList parameters);
+
+  /// In declared mode, that `key` is declared as a choice of exactly `choices` ("a|b|c");
+  /// std::logic_error otherwise.
+  void checkChoices(const std::string& key, const std::string& choices) const;
 
   bool has(const std::string& key) const;
   double number(const std::string& key, double fallback);
@@ -33,17 +43,25 @@ public:
   const nlohmann::json& value(const std::string& key);
   /// "location/key", for nested readers.
   std::string locationOf(const std::string& key) const;
-  /// Throws InputError for the first key that was never read.
+  /// Throws InputError for the first key that was never read, naming the nearest valid key and
+  /// every valid key.
   void finish() const;
 
   /// The candidate closest to `word` by edit distance, or "" if none is reasonably close.
   static std::string nearest(const std::string& word, const std::vector<std::string>& candidates);
 
 private:
+  /// In declared mode: that `key` is declared with one of `types` and, where the declaration
+  /// gives a default, that `fallback` is it.
+  void check(const std::string& key, std::initializer_list<ParameterType> types, const nlohmann::json& fallback) const;
+  double finiteNumber(const std::string& key, double fallback);
+
   const nlohmann::json& object_;
   std::string location_;
   std::set<std::string> read_;
   mutable std::set<std::string> known_;  ///< every key asked for, present or not
+  ParameterList declared_;
+  bool declaredMode_ = false;
 };
 
 }  // namespace mbobs

@@ -10,6 +10,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "mbobs/error.hpp"
+#include "mbobs/parameters.hpp"
 
 namespace mbobs {
 
@@ -18,7 +19,7 @@ class Sensor;
 class Filter;
 
 /// Bump whenever PluginDescriptor or an interface in core/include/mbobs changes layout.
-inline constexpr int kPluginAbiVersion = 4;  // 2: spatial bodies, outputs, sensor reading hooks; 3: model inputs; 4: Model::hasSymmetricForceJacobians
+inline constexpr int kPluginAbiVersion = 5;  // 2: spatial bodies, outputs, sensor reading hooks; 3: model inputs; 4: Model::hasSymmetricForceJacobians; 5: parameter declarations
 
 enum class PluginKind : int { model = 1, sensor = 2, filter = 3 };
 MBOBS_VISIBLE const char* toString(PluginKind kind);
@@ -40,6 +41,12 @@ struct PluginDescriptor {
   ModelFactory createModel;    ///< set for kind == model, else nullptr
   SensorFactory createSensor;  ///< set for kind == sensor, else nullptr
   FilterFactory createFilter;  ///< set for kind == filter, else nullptr
+  /// Every key of the plugin's parameters (parameters.hpp), the same table its reading declares;
+  /// empty for a plugin that declares none (then `--describe` and the schema say nothing of them).
+  ParameterList parameters = {};
+  /// Defaults that depend on the model, per model: {"<model name>": {"<key>": value, ...}, ...,
+  /// "*": {...} for any other model}; nullptr if no default depends on the model.
+  nlohmann::json (*defaultsPerModel)() = nullptr;
 };
 
 using PluginEntryPoint = const PluginDescriptor*();

@@ -27,6 +27,8 @@ struct PluginInfo {
   std::string version;
   std::string description;
   std::string file;  ///< absolute path of the library
+  ParameterList parameters;  ///< what the plugin declares (PluginDescriptor::parameters)
+  nlohmann::json (*defaultsPerModel)() = nullptr;
 };
 
 class MBOBS_VISIBLE PluginRegistry {
