@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -65,35 +66,96 @@ std::string findGnuplot() {
   return "";
 }
 
-std::string runPlotScript(const std::string& csv, const std::string& png, const RunResult& run) {
+std::string dofUnit(const std::string& dof) {
+  const bool angle = dof.rfind("theta", 0) == 0 || dof.rfind("phi", 0) == 0 || dof.rfind("psi", 0) == 0 ||
+                     dof.find("angle") != std::string::npos || dof == "yaw" || dof == "pitch" || dof == "roll";
+  return angle ? "rad" : "m";
+}
+
+namespace {
+
+const char* kQuantities[] = {"position", "velocity", "acceleration"};
+
+std::string timeUnit(const std::string& unit, int order) {
+  return order == 0 ? unit : order == 1 ? unit + "/s" : unit + "/s²";
+}
+
+/// The title of a run's figure: filter, sensor set, model, model error, repetition, status.
+std::string runTitle(const RunResult& run) {
+  return run.filter + " on " + run.sensorSet + " (" + run.model + ", " + run.modelError + ", repetition " +
+         std::to_string(run.spec.repetition) + ", " + toString(run.status) +
+         (run.status == RunStatus::diverged ? " at step " + std::to_string(run.divergedAtStep) : "") + ")";
+}
+
+/// The preamble of a run's figure of `rows` panels per column, and, for a diverged run, the
+/// time it diverged at (T_DIVERGED: the history's first t plus the steps until then).
+std::string runPreamble(const std::string& csv, const std::string& png, const RunResult& run, int rows,
+                        const std::string& what) {
+  std::ostringstream s;
+  s << "set terminal pngcairo size 1500," << std::max(1, rows) * 380 + 80 << " noenhanced font ',10'\n"
+    << "set encoding utf8\n"
+    << "set output " << gnuplotString(png) << "\n"
+    << "set datafile separator ','\n";
+  if (run.status == RunStatus::diverged)
+    s << "stats " << gnuplotString(csv) << " skip 1 using 1 nooutput\n"
+      << "T_DIVERGED = STATS_min + " << run.divergedAtStep << " * " << run.dt << "\n"
+      << "EARLY = T_DIVERGED < (STATS_min + STATS_max) / 2\n";
+  s << "set multiplot layout " << std::max(1, rows) << ",3 title " << gnuplotString(runTitle(run) + what) << "\n"
+    << "set grid\nset xlabel 't (s)'\nset bmargin 6\nset key bmargin horizontal center box opaque\n"
+    << "set style fill transparent solid 0.25 noborder\n";
+  if (run.status == RunStatus::diverged) {
+    // The label on the side of the line with room for it.
+    const std::string label = gnuplotString("diverged (step " + std::to_string(run.divergedAtStep) + ")");
+    s << "set arrow 1 from T_DIVERGED, graph 0 to T_DIVERGED, graph 1 nohead lw 2 dt 2 lc rgb '#d62728' front\n"
+      << "if (EARLY) { set label 1 " << label << " at T_DIVERGED, graph 0.92 left offset 0.7,0 textcolor rgb '#d62728' "
+      << "front } else { set label 1 " << label << " at T_DIVERGED, graph 0.92 right offset -0.7,0 textcolor rgb "
+      << "'#d62728' front }\n";
+  }
+  return s.str();
+}
+
+/// A run without truth (a replayed log): the estimate of each DOF with its ±2σ band.
+std::string trajectoryPlotScript(const std::string& csv, const std::string& png, const RunResult& run) {
   const int f = static_cast<int>(run.dofNames.size());
   std::ostringstream s;
-  s << "set terminal pngcairo size 1500," << std::max(1, f) * 380 + 60 << " noenhanced font ',10'\n"
-    << "set output " << gnuplotString(png) << "\n"
-    << "set datafile separator ','\n"
-    << "set multiplot layout " << std::max(1, f) << ",3 title "
-    << gnuplotString(run.filter + " on " + run.sensorSet + " (" + run.model + ", " + run.modelError +
-              ", repetition " + std::to_string(run.spec.repetition) + ", " + toString(run.status) +
-              (run.status == RunStatus::diverged ? " at step " + std::to_string(run.divergedAtStep) : "") + ")")
-    << "\n"
-    << "set grid\nset xlabel 't (s)'\nset key top left box opaque\n"
-    << "set style fill transparent solid 0.25 noborder\n";
-  const char* quantities[] = {"position", "velocity", "acceleration"};
+  s << runPreamble(csv, png, run, f, ": estimate with its ±2σ band (no truth to compare with)");
   for (int j = 0; j < f; ++j)
     for (int kind = 0; kind < 3; ++kind) {
       const int base = 2 + kHistoryColumnsPerDof * j + 4 * kind;  // truth column
       const std::string dof = run.dofNames[static_cast<std::size_t>(j)];
-      s << "set title " << gnuplotString(dof + " " + quantities[kind]) << "\n";
-      if (j == 0 && kind == 0) s << "set key\n";
-      else s << "unset key\n";
-      s << "plot ";
+      const std::string unit = timeUnit(dofUnit(dof), kind);
+      s << "set title " << gnuplotString(dof + " " + kQuantities[kind]) << "\nset ylabel "
+        << gnuplotString(dof + " (" + unit + ")") << "\nplot ";
       if (kind < 2)
-        s << gnuplotString(csv) << historyRows(run) << " using 1:($" << base + 1 << "-2*$" << base + 3 << "):($" << base + 1
-          << "+2*$" << base + 3 << ") with filledcurves lc rgb '#4a90d9' title 'estimate +/- 2 sigma', ";
-      s << gnuplotString(csv) << historyRows(run) << " using 1:" << base << " with lines lw 2 lc rgb 'black' title 'truth', "
-        << gnuplotString(csv) << historyRows(run) << " using 1:" << base + 2
-        << " with lines dt 2 lw 1.5 lc rgb '#2ca02c' title 'uncorrected model', " << gnuplotString(csv)
-        << historyRows(run) << " using 1:" << base + 1 << " with lines lw 1.5 lc rgb '#1f4fbf' title 'estimate'\n";
+        s << gnuplotString(csv) << historyRows(run) << " using 1:($" << base + 1 << "-2*$" << base + 3 << "):($"
+          << base + 1 << "+2*$" << base + 3 << ") with filledcurves lc rgb '#4a90d9' title 'estimate ±2σ', ";
+      s << gnuplotString(csv) << historyRows(run) << " using 1:" << base + 1
+        << " with lines lw 1.5 lc rgb '#1f4fbf' title 'estimate'\n";
+    }
+  s << "unset multiplot\n";
+  return s.str();
+}
+
+}  // namespace
+
+std::string runPlotScript(const std::string& csv, const std::string& png, const RunResult& run) {
+  if (!run.scored) return trajectoryPlotScript(csv, png, run);
+  const int f = static_cast<int>(run.dofNames.size());
+  std::ostringstream s;
+  s << runPreamble(csv, png, run, f, ": estimation error against time");
+  for (int j = 0; j < f; ++j)
+    for (int kind = 0; kind < 3; ++kind) {
+      const int truth = 2 + kHistoryColumnsPerDof * j + 4 * kind;
+      const std::string t = std::to_string(truth), e = std::to_string(truth + 1), sd = std::to_string(truth + 3);
+      const std::string dof = run.dofNames[static_cast<std::size_t>(j)];
+      const std::string unit = timeUnit(dofUnit(dof), kind);
+      s << "set title " << gnuplotString(dof + " " + kQuantities[kind] + " error") << "\nset ylabel "
+        << gnuplotString("estimate − truth (" + unit + ")") << "\nplot ";
+      if (kind < 2)  // the filter's own ±2σ about zero: a consistent filter's error stays inside ~95 % of the time
+        s << gnuplotString(csv) << historyRows(run) << " using 1:(-2*$" << sd << "):(2*$" << sd
+          << ") with filledcurves lc rgb '#4a90d9' title '±2σ of the filter', ";
+      s << gnuplotString(csv) << historyRows(run) << " using 1:($" << e << "-$" << t
+        << ") with lines lw 1.2 lc rgb '#1f4fbf' title 'estimation error'\n";
     }
   s << "unset multiplot\n";
   return s.str();
@@ -111,6 +173,7 @@ std::string outputPlotScript(const std::string& csv, const std::string& png, con
   if (drawn.empty()) return "";
   std::ostringstream s;
   s << "set terminal pngcairo size 1500," << drawn.size() * 380 + 60 << " noenhanced font ',10'\n"
+    << "set encoding utf8\n"
     << "set output " << gnuplotString(png) << "\n"
     << "set datafile separator ','\n"
     << "set multiplot layout " << drawn.size() << ",2 title "
@@ -118,7 +181,7 @@ std::string outputPlotScript(const std::string& csv, const std::string& png, con
               (run.status == RunStatus::diverged ? " at step " + std::to_string(run.divergedAtStep) : "") +
               "): model outputs against the log's references")
     << "\n"
-    << "set grid\nset xlabel 't (s, the log''s clock)'\nset key top left box opaque\n"
+    << "set grid\nset xlabel 't (s, the log''s clock)'\nset bmargin 6\nset key bmargin horizontal center box opaque\n"
     << "set style fill transparent solid 0.25 noborder\n";
   for (const auto& [name, truth] : drawn) {
     // Angles in degrees, the unit of the field; other outputs in their own unit (the suffix).
@@ -128,16 +191,16 @@ std::string outputPlotScript(const std::string& csv, const std::string& png, con
     const std::string e = std::to_string(truth + 1), sd = std::to_string(truth + 2), t = std::to_string(truth);
     s << "set title " << gnuplotString(unit + ": estimate and measured") << "\nset ylabel " << gnuplotString(unit) << "\n"
       << "plot " << gnuplotString(csv) << historyRows(run) << " using 1:(" << k << "($" << e << "-2*$" << sd << ")):(" << k << "($" << e
-      << "+2*$" << sd << ")) with filledcurves lc rgb '#4a90d9' title 'estimate +/- 2 sigma', " << gnuplotString(csv)
+      << "+2*$" << sd << ")) with filledcurves lc rgb '#4a90d9' title 'estimate ±2σ', " << gnuplotString(csv)
       << historyRows(run) << " using 1:(" << k << "$" << e << ") with lines lw 1 lc rgb '#1f4fbf' title 'estimate', "
       << gnuplotString(csv) << historyRows(run) << " using 1:(" << k << "$" << t
       << ") with lines lw 1 lc rgb '#d62728' title 'measured'\n"
       // Only where the log has a reference (the band is NaN elsewhere), so a reference that covers
       // a segment of the run is drawn at the segment's scale.
-      << "set title " << gnuplotString(unit + ": estimation error and the filter's +/- 2 sigma, where the log has a value")
+      << "set title " << gnuplotString(unit + ": estimation error and the filter's ±2σ, where the log has a value")
       << "\n"
       << "plot " << gnuplotString(csv) << historyRows(run) << " using 1:(-2*" << k << "$" << sd << "+0*$" << t << "):(2*" << k
-      << "$" << sd << "+0*$" << t << ") with filledcurves lc rgb '#4a90d9' title '+/- 2 sigma', " << gnuplotString(csv)
+      << "$" << sd << "+0*$" << t << ") with filledcurves lc rgb '#4a90d9' title '±2σ of the filter', " << gnuplotString(csv)
       << historyRows(run) << " using 1:(" << k << "($" << e << "-$" << t
       << ")) with lines lw 1 lc rgb '#d62728' title 'estimate - measured'\n";
   }
@@ -158,7 +221,7 @@ std::string trackPlotScript(const std::string& csv, const std::string& png, cons
     << "set datafile separator ','\n"
     << "set title " << gnuplotString("track on the ground: " + run.filter + " on " + run.sensorSet + " (" + run.model +
                               ", " + run.modelError + ", " + toString(run.status) + ")") << "\n"
-    << "set grid\nset size ratio -1\nset xlabel 'x (m)'\nset ylabel 'y (m)'\nset key top left box opaque\n"
+    << "set grid\nset size ratio -1\nset xlabel 'x (m)'\nset ylabel 'y (m)'\nset key outside right top box opaque\n"
     << "plot " << gnuplotString(csv) << historyRows(run) << " using " << cx << ":" << cy << " with lines lw 2 lc rgb 'black' title 'truth', "
     << gnuplotString(csv) << historyRows(run) << " using " << cx + 2 << ":" << cy + 2
     << " with lines dt 2 lw 1.5 lc rgb '#2ca02c' title 'uncorrected model', "
@@ -167,30 +230,55 @@ std::string trackPlotScript(const std::string& csv, const std::string& png, cons
   return s.str();
 }
 
+namespace {
+
+/// One filter's point on one panel: means and standard deviations over the repetitions.
+struct CostPoint {
+  std::vector<double> rmse, cost;
+  double mean(const std::vector<double>& v) const {
+    double sum = 0.0;
+    for (const double x : v) sum += x;
+    return sum / static_cast<double>(v.size());
+  }
+  double sd(const std::vector<double>& v) const {
+    if (v.size() < 2) return 0.0;
+    const double m = mean(v);
+    double squares = 0.0;
+    for (const double x : v) squares += (x - m) * (x - m);
+    return std::sqrt(squares / static_cast<double>(v.size() - 1));
+  }
+};
+
+/// The filters of a panel that no other beats in both cost and accuracy, by increasing cost.
+std::vector<std::pair<double, double>> paretoFront(const std::map<int, CostPoint>& points) {
+  std::vector<std::pair<double, double>> all;  // (cost, rmse)
+  for (const auto& [f, p] : points) all.emplace_back(p.mean(p.cost), p.mean(p.rmse));
+  std::sort(all.begin(), all.end());
+  std::vector<std::pair<double, double>> front;
+  for (const auto& point : all)
+    if (front.empty() || point.second < front.back().second) front.push_back(point);
+  return front;
+}
+
+}  // namespace
+
 StudyPlot studyPlot(const Experiment& e, const std::vector<RunResult>& runs, const std::string& dataFile,
                     const std::string& png) {
-  // Mean over repetitions per (model error, sensor set, filter) of the runs with a cost.
-  struct Point {
-    double rmse = 0.0, cost = 0.0;
-    int count = 0;
-  };
-  std::map<std::pair<int, int>, std::map<int, Point>> panels;
+  std::map<std::pair<int, int>, std::map<int, CostPoint>> panels;  // (model error, sensor set) → filter → point
   for (const auto& r : runs) {
     if (!r.done || r.status != RunStatus::ok || !r.usPerStep || !r.rmse) continue;
     auto& p = panels[{r.spec.modelError, r.spec.sensorSet}][r.spec.filter];
-    p.rmse += r.rmse->position;
-    p.cost += *r.usPerStep;
-    ++p.count;
+    p.rmse.push_back(r.rmse->position);
+    p.cost.push_back(*r.usPerStep);
   }
   StudyPlot out;
   out.panels = static_cast<int>(panels.size());
   if (panels.empty()) return out;
-  // One block per (panel, filter), in filter order, NaN where the filter has no point, so
-  // that block panel·F + f is always filter f.
+  // Blocks panel·F + f (filter f of the panel, NaN where it has none), then one Pareto front per panel.
   const int filters = static_cast<int>(e.filters.size());
-  std::ostringstream data, script;
-  data << "# blocks: panel * " << filters << " + filter; columns: filter, us per step, position RMSE "
-       << "(means over repetitions)\n";
+  std::ostringstream data, fronts;
+  data << "# blocks: panel * " << filters << " + filter, then " << out.panels << " Pareto fronts; columns: filter, "
+       << "µs per step, position RMSE (means over repetitions), their standard deviations, repetitions\n";
   std::vector<std::string> titles;
   for (const auto& [key, points] : panels) {
     std::string title = e.sensorSets[static_cast<std::size_t>(key.second)].name;
@@ -200,37 +288,75 @@ StudyPlot studyPlot(const Experiment& e, const std::vector<RunResult>& runs, con
       data << "# " << gnuplotString(title) << ", filter " << gnuplotString(e.filters[static_cast<std::size_t>(f)].name)
            << "\n" << f << ' ';
       const auto it = points.find(f);
-      if (it == points.end()) data << "NaN NaN\n";
-      else data << it->second.cost / it->second.count << ' ' << it->second.rmse / it->second.count << '\n';
+      if (it == points.end()) data << "NaN NaN NaN NaN 0\n";
+      else {
+        const CostPoint& p = it->second;
+        data << p.mean(p.cost) << ' ' << p.mean(p.rmse) << ' ' << p.sd(p.cost) << ' ' << p.sd(p.rmse) << ' '
+             << p.rmse.size() << '\n';
+      }
       data << "\n\n";
     }
+    fronts << "# " << gnuplotString(title) << ", Pareto front\n";
+    for (const auto& [cost, rmse] : paretoFront(points)) fronts << cost << ' ' << rmse << '\n';
+    fronts << "\n\n";
   }
+  // The unit of the RMSE: the DOFs' one, or both when the mean mixes metres and radians.
+  std::set<std::string> units;
+  for (const auto& r : runs)
+    for (const auto& dof : r.dofNames) units.insert(dofUnit(dof));
+  const std::string unit = units.size() == 1 ? *units.begin() : "mean over DOFs in m and rad";
+  out.data = data.str() + fronts.str();
+  std::vector<bool> drawn(e.filters.size(), false);
+  for (const auto& [key, points] : panels)
+    for (const auto& [f, point] : points) drawn[static_cast<std::size_t>(f)] = true;
+  out.script = studyPlotScript(e, titles, drawn, "position RMSE of the DOFs (" + unit + ")", dataFile, png);
+  return out;
+}
+
+std::string studyPlotScript(const Experiment& e, const std::vector<std::string>& titles, const std::vector<bool>& drawn,
+                            const std::string& ylabel, const std::string& dataFile, const std::string& png) {
   static const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
                                   "#17becf", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22"};
   const int pointTypes[] = {7, 5, 9, 11, 13, 15};
-  const int n = out.panels;
+  const int filters = static_cast<int>(e.filters.size());
+  const int n = static_cast<int>(titles.size());
   const int columns = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
   const int rows = (n + columns - 1) / columns;
-  script << "set terminal pngcairo size " << 600 * columns << "," << 460 * rows + 50
-         << " noenhanced font ',10'\n"
-         << "set output " << gnuplotString(png) << "\n"
-         << "set multiplot layout " << rows << "," << columns << " title "
-         << gnuplotString(e.name + ": accuracy against cost (one point per filter; lower left is better)") << "\n"
-         << "set logscale xy\nset grid\nset key outside right top font ',9'\n"
-         << "set offsets graph 0.1, graph 0.1, graph 0.1, graph 0.1\n"
-         << "set xlabel 'cost (us per filter step)'\nset ylabel 'position RMSE of the DOFs'\n";
+  // The panels above, one legend for all of them in a strip below.
+  const double legend = 0.1 / rows + 0.04, top = 0.94;
+  const double width = 1.0 / columns, height = (top - legend) / rows;
+  std::ostringstream s;
+  s << "set terminal pngcairo size " << std::max(960, 640 * columns) << "," << 470 * rows + 140
+    << " noenhanced font ',10'\n"
+    << "set encoding utf8\n"
+    << "set output " << gnuplotString(png) << "\n"
+    << "set multiplot title " << gnuplotString(e.name + ": accuracy against cost (lower left is better; bars: ±1 standard "
+                                               "deviation over the repetitions; dashed: Pareto front)") << "\n"
+    << "set logscale xy\nset grid\nunset key\n"  // whole decades: a log axis shows no tick inside one
+    << "set offsets graph 0.1, graph 0.1, graph 0.1, graph 0.1\n"
+    << "set xlabel 'cost (µs per filter step)'\nset ylabel " << gnuplotString(ylabel) << "\n";
   for (int i = 0; i < n; ++i) {
-    script << "set title " << gnuplotString(titles[static_cast<std::size_t>(i)]) << "\nplot ";
+    s << "set origin " << width * (i % columns) << "," << legend + height * (rows - 1 - i / columns) << "\n"
+      << "set size " << width << "," << height << "\n"
+      << "set title " << gnuplotString(titles[static_cast<std::size_t>(i)]) << "\nplot "
+      << gnuplotString(dataFile) << " index " << n * filters + i
+      << " using 1:2 with lines lw 1.5 dt 2 lc rgb '#555555' notitle";
     for (int f = 0; f < filters; ++f)
-      script << (f == 0 ? "" : ", ") << gnuplotString(dataFile) << " index " << i * filters + f
-             << " using 2:3 with points pt " << pointTypes[f % 6] << " ps 1.6 lc rgb '" << colours[f % 10]
-             << "' title " << gnuplotString(e.filters[static_cast<std::size_t>(f)].name);
-    script << "\n";
+      s << ", " << gnuplotString(dataFile) << " index " << i * filters + f << " using 2:3:5 with yerrorbars pt "
+        << pointTypes[f % 6] << " ps 1.6 lc rgb '" << colours[f % 10] << "' notitle";
+    s << "\n";
   }
-  script << "unset multiplot\n";
-  out.data = data.str();
-  out.script = script.str();
-  return out;
+  // The legend: the same symbols at no data, in a panel without axes.
+  s << "set origin 0,0\nset size 1," << legend << "\nunset title\nunset logscale\nunset border\nunset tics\n"
+    << "unset xlabel\nunset ylabel\nunset grid\nset offsets 0,0,0,0\nset xrange [0:1]\nset yrange [0:1]\n"
+    << "set key center center horizontal maxrows 2 box font ',10'\nplot NaN with lines lw 1.5 dt 2 lc rgb '#555555' "
+       "title 'Pareto front'";
+  for (int f = 0; f < filters; ++f)
+    s << ", NaN with points pt " << pointTypes[f % 6] << " ps 1.6 lc rgb '" << colours[f % 10] << "' title "
+      << gnuplotString(e.filters[static_cast<std::size_t>(f)].name +
+                       (drawn[static_cast<std::size_t>(f)] ? "" : " (no run to the end: not drawn)"));
+  s << "\nunset multiplot\n";
+  return s.str();
 }
 
 std::vector<std::string> renderPlots(const std::string& gnuplot, const std::vector<std::string>& scripts,

@@ -106,3 +106,70 @@ TEST_CASE("a sensor set or model error named with a gnuplot command draws its pl
   for (const auto& entry : fs::directory_iterator(box.work / "out/plots")) pngs += entry.path().extension() == ".png";
   CHECK(pngs == 3);  // two runs and the study
 }
+
+TEST_CASE("a run's plot shows the estimation error with the filter's ±2σ in the DOF's units and marks a divergence",
+          "[runner][plots]") {
+  mbobs::runner::RunResult run;
+  run.filter = "DEKF";
+  run.sensorSet = "gyro";
+  run.model = "fourbar";
+  run.dofNames = {"theta"};
+  run.dt = 0.005;
+  run.steps = 100;
+  run.status = mbobs::runner::RunStatus::diverged;
+  run.divergedAtStep = 37;
+  const std::string script = mbobs::runner::runPlotScript("h.csv", "p.png", run);
+  for (const char* part : {"estimate − truth (rad)", "estimate − truth (rad/s)", "estimate − truth (rad/s²)",
+                           "'±2σ of the filter'", "using 1:($3-$2)", "using 1:(-2*$5):(2*$5)",
+                           "T_DIVERGED = STATS_min + 37 * 0.005", "'diverged (step 37)'", "set key bmargin"})
+    CHECK(contains(script, part));
+  CHECK(mbobs::runner::dofUnit("x") == "m");
+  CHECK(mbobs::runner::dofUnit("wheel_angle_fl") == "rad");
+  run.status = mbobs::runner::RunStatus::ok;
+  CHECK_FALSE(contains(mbobs::runner::runPlotScript("h.csv", "p.png", run), "diverged"));
+}
+
+TEST_CASE("the accuracy-against-cost plot: error bars over the repetitions, the Pareto front, one legend",
+          "[runner][plots]") {
+  mbobs::runner::Experiment e;
+  e.name = "study";
+  e.sensorSets.resize(1);
+  e.sensorSets[0].name = "gyro";
+  e.modelErrors.resize(1);
+  for (const char* name : {"A", "B", "C", "never"}) {
+    e.filters.emplace_back();
+    e.filters.back().name = name;
+  }
+  std::vector<mbobs::runner::RunResult> runs;
+  const auto add = [&](int filter, double cost, double rmse) {
+    mbobs::runner::RunResult r;
+    r.done = true;
+    r.spec.filter = filter;
+    r.usPerStep = cost;
+    r.dofNames = {"theta"};
+    r.rmse = mbobs::runner::DofFigures{};
+    r.rmse->position = rmse;
+    runs.push_back(r);
+  };
+  add(0, 1.0, 0.2);  // A: cheap, two repetitions, mean 0.3, sd 0.1414
+  add(0, 1.0, 0.4);
+  add(1, 2.0, 0.1);  // B: dearer and better: on the front
+  add(2, 3.0, 0.2);  // C: dearer than B and worse: not on it
+  runs.push_back(runs.back());
+  runs.back().status = mbobs::runner::RunStatus::diverged;  // no point for a run that diverged
+  runs.back().spec.filter = 3;
+  const auto plot = mbobs::runner::studyPlot(e, runs, "a.dat", "a.png");
+  INFO(plot.data);
+  CHECK(contains(plot.data, "\n0 1 0.3 0 0.141421 2\n"));
+  CHECK(contains(plot.data, "Pareto front\n1 0.3\n2 0.1\n\n"));
+  CHECK(contains(plot.data, "\n3 NaN NaN NaN NaN 0\n"));
+  CHECK(contains(plot.script, "index 4 using 1:2 with lines"));  // the front, after the 4 filter blocks
+  CHECK(contains(plot.script, "using 2:3:5 with yerrorbars"));
+  CHECK(contains(plot.script, "cost (µs per filter step)"));
+  CHECK(contains(plot.script, "position RMSE of the DOFs (rad)"));
+  CHECK(contains(plot.script, "'never (no run to the end: not drawn)'"));
+  std::size_t keys = 0;
+  for (std::size_t at = plot.script.find("\nset key"); at != std::string::npos; at = plot.script.find("\nset key", at + 1))
+    ++keys;
+  CHECK(keys == 1);
+}

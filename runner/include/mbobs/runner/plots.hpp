@@ -2,11 +2,13 @@
 /// PNG plots drawn by gnuplot (a separate program: gnuplot-nox on Debian). Plots are optional:
 /// without gnuplot the study runs and the report says that no plots were drawn.
 ///
-///  - per run (repetition 0 of each cell): truth, uncorrected model and estimate of each DOF's
-///    position, velocity and acceleration over time, with the filter's ±2σ band (position and
-///    velocity), from the run's history CSV;
-///  - per study: accuracy (position RMSE) against cost (µs per step), one point per filter,
-///    one panel per sensor set (and model error).
+///  - per run (repetition 0 of each cell): the estimation error (estimate − truth) of each DOF's
+///    position, velocity and acceleration against time, with the filter's own ±2σ band about
+///    zero (position and velocity), from the run's history CSV; a dashed red line where the run
+///    diverged; a replayed log without truth: the estimate with its ±2σ band instead;
+///  - per study: accuracy (position RMSE) against cost (µs per step), one point per filter with
+///    error bars of one standard deviation over the repetitions, the Pareto front (the filters
+///    no other beats in both), one panel per sensor set (and model error), one legend.
 #include <string>
 #include <vector>
 
@@ -25,6 +27,11 @@ std::string gnuplotString(const std::string& text);
 
 /// The gnuplot program in PATH, or "" if there is none.
 std::string findGnuplot();
+
+/// The unit of a DOF for axis labels, by the convention of the models' coordinate names (SI:
+/// radians for angles, metres for point coordinates): "rad" for theta*, phi*, psi*, yaw, pitch,
+/// roll and names holding "angle", else "m".
+std::string dofUnit(const std::string& dof);
 
 /// A gnuplot script that draws `png` from the history CSV `csv` (see history.hpp).
 std::string runPlotScript(const std::string& csv, const std::string& png, const RunResult& run);
@@ -46,6 +53,11 @@ struct StudyPlot {
 };
 StudyPlot studyPlot(const Experiment& experiment, const std::vector<RunResult>& runs,
                     const std::string& dataFile, const std::string& png);
+/// The script of studyPlot for panels titled `titles`, reading the blocks it writes; the legend
+/// says which filters (`drawn` false) have no point anywhere.
+std::string studyPlotScript(const Experiment& experiment, const std::vector<std::string>& titles,
+                            const std::vector<bool>& drawn, const std::string& ylabel, const std::string& dataFile,
+                            const std::string& png);
 
 /// Runs `gnuplot script` for each script (in parallel, `jobs` at a time), in `folder`.
 /// Returns one message per failed script ("" for a success), in order.
