@@ -5,14 +5,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cekf_parameters.hpp"
 #include "mbobs/json_reader.hpp"
 #include "positive_integer.hpp"
 
 namespace mbobs::filters {
 
 CekfOptions CekfOptions::read(const nlohmann::json& parameters, const std::string& location,
-                              const NoiseParameters& noiseDefaults, const CekfOptions& defaults) {
+                              const NoiseParameters& noiseDefaults, const CekfOptions& defaults,
+                              ParameterList declaration) {
   JsonReader reader(parameters, location);
+  reader.declare(declaration);
   CekfOptions o = defaults;
   o.noise = NoiseParameters::read(reader, noiseDefaults);
   o.tolerance = reader.positiveNumber("tolerance", o.tolerance);
@@ -23,6 +26,8 @@ CekfOptions CekfOptions::read(const nlohmann::json& parameters, const std::strin
   reader.finish();
   return o;
 }
+
+ParameterList Cekf::declaredParameters() const { return kCekfParameters; }
 
 nlohmann::json CekfOptions::resolved() const {
   nlohmann::json out = nlohmann::json::object();
@@ -39,7 +44,8 @@ void Cekf::initialize(const FilterSetup& setup) {
   refuseGates(setup);
   begin(setup);
   const auto options = CekfOptions::read(setup.parameters, parametersLocation(),
-                                         NoiseParameters::defaultsFor(name(), *model_), defaultOptions());
+                                         NoiseParameters::defaultsFor(name(), *model_), defaultOptions(),
+                                         declaredParameters());
   const auto& noise = options.noise;
   tolerance_ = options.tolerance;
   maxIterations_ = options.maxIterations;

@@ -73,6 +73,7 @@
 #include "mbobs/filter_base.hpp"
 #include "mbobs/kinematic_derivatives.hpp"
 #include "mbobs/kinematics.hpp"
+#include "mbobs/parameters.hpp"
 #include "noise_parameters.hpp"
 
 namespace mbobs::filters {
@@ -87,7 +88,8 @@ struct CekfOptions {
   bool referenceInnovationSign = false;  ///< "reference_innovation_sign"
   /// Throws InputError naming `location` and the key.
   static CekfOptions read(const nlohmann::json& parameters, const std::string& location,
-                          const NoiseParameters& noiseDefaults, const CekfOptions& defaults);
+                          const NoiseParameters& noiseDefaults, const CekfOptions& defaults,
+                          ParameterList declaration);
   nlohmann::json resolved() const;
 };
 
@@ -113,6 +115,8 @@ protected:
   virtual const Eigen::MatrixXd& newtonSensorJacobian(bool current);
   /// The defaults of the keys other than the noise parameters (CEKF: those of CekfOptions).
   virtual CekfOptions defaultOptions() const { return {}; }
+  /// The parameter table read against (its defaults are defaultOptions()'s).
+  virtual ParameterList declaredParameters() const;
 
   /// H (available rows, [dh/dz, dh/dż]) at (q, q̇, q̈) into Ha_.
   void evaluateJacobian(const Eigen::VectorXd& q, const Eigen::VectorXd& qp,

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cekf_tr_parameters.hpp"
 #include "mbobs/error.hpp"
 
 namespace mbobs::filters {
@@ -11,6 +12,8 @@ CekfOptions CekfTr::defaultOptions() const {
   o.tolerance = 1e-7;
   return o;
 }
+
+ParameterList CekfTr::declaredParameters() const { return kCekfTrParameters; }
 
 void CekfTr::initialize(const FilterSetup& setup) {
   Cekf::initialize(setup);

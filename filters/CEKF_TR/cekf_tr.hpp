@@ -34,6 +34,7 @@ public:
 
 protected:
   CekfOptions defaultOptions() const override;
+  ParameterList declaredParameters() const override;
   void refreshNewton(int iteration, int k, double tNext) override;
   const Eigen::MatrixXd& newtonSensorJacobian(bool current) override;
 

@@ -6,6 +6,7 @@
 #include "choice.hpp"
 #include "full_jacobian_transition.hpp"
 #include "mbobs/index_ops.hpp"
+#include "error_ekf_fe_parameters.hpp"
 #include "mbobs/json_reader.hpp"
 
 namespace mbobs::filters {
@@ -19,6 +20,7 @@ ErrorEkfFeOptions ErrorEkfFeOptions::read(const nlohmann::json& parameters, cons
                                           const NoiseParameters& noiseDefaults,
                                           const std::function<void(JsonReader&)>& variantKeys) {
   JsonReader reader(parameters, location);
+  reader.declare(kErrorEkfFeParameters);
   ErrorEkfFeOptions o;
   o.noise = NoiseParameters::read(reader, noiseDefaults);
   const std::string formulation = reader.string("formulation", o.formulation);
