@@ -4,7 +4,7 @@ foreach(lib mbobs_model_fourbar mbobs_model_fivebar mbobs_model_nbar_chain mbobs
             mbobs_model_planar
             mbobs_sensor_gyroscope mbobs_sensor_encoder
             mbobs_filter_errorEKF mbobs_filter_errorEKF_FE mbobs_filter_CEKF mbobs_filter_DEKF
-            mbobs_filter_UKF mbobs_filter_SCKF mbobs_filter_DIEKFpm)
+            mbobs_filter_UKF mbobs_filter_SSUKF mbobs_filter_SCKF mbobs_filter_DIEKFpm)
   if(TARGET ${lib})
     target_link_libraries(${MBOBS_BENCH_TARGET} PRIVATE ${lib})
     string(TOUPPER ${lib} upper)

@@ -56,6 +56,9 @@
 #ifdef HAVE_MBOBS_FILTER_UKF
 #include "ukf.hpp"
 #endif
+#ifdef HAVE_MBOBS_FILTER_SSUKF
+#include "ssukf.hpp"
+#endif
 #ifdef HAVE_MBOBS_FILTER_SCKF
 #include "sckf.hpp"
 #endif
@@ -318,6 +321,9 @@ inline std::vector<FilterSpec> filters() {
 #endif
 #ifdef HAVE_MBOBS_FILTER_UKF
   out.push_back({"UKF", [] { return std::make_unique<mbobs::filters::Ukf>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_SSUKF
+  out.push_back({"SSUKF", [] { return std::make_unique<mbobs::filters::Ssukf>(); }});
 #endif
 #ifdef HAVE_MBOBS_FILTER_SCKF
   out.push_back({"SCKF", [] { return std::make_unique<mbobs::filters::Sckf>(); }});

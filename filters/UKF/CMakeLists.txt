@@ -1,5 +1,6 @@
-add_library(mbobs_filter_UKF STATIC ukf.cpp)
+find_package(Threads REQUIRED)
+add_library(mbobs_filter_UKF STATIC sigma_point_set.cpp sigma_point_filter.cpp point_pool.cpp ukf.cpp)
 target_include_directories(mbobs_filter_UKF PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mbobs_filter_UKF PUBLIC mbobs_core mbobs_filter_common PRIVATE mbobs_warnings)
+target_link_libraries(mbobs_filter_UKF PUBLIC mbobs_core mbobs_filter_common Threads::Threads PRIVATE mbobs_warnings)
 set_target_properties(mbobs_filter_UKF PROPERTIES CXX_VISIBILITY_PRESET hidden)
 mbobs_add_plugin(mbobs_UKF SOURCES plugin.cpp LIBRARIES mbobs_filter_UKF)

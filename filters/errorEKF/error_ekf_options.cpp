@@ -22,25 +22,6 @@ const Names<Ali3pOptions::SparseTangent> kSparseTangents{{"auto", Ali3pOptions::
 const Names<bool> kUpdates{{"batch", false}, {"sequential", true}};
 const Names<bool> kStarts{{"zero", false}, {"given", true}};
 
-/// What was found, as the other messages show it: "number 1", "string \"x\"".
-std::string describe(const nlohmann::json& value) { return std::string(value.type_name()) + " " + value.dump(); }
-
-// An optional array of coordinate names at `key`.
-std::vector<std::string> dofNameList(JsonReader& reader, const std::string& key) {
-  std::vector<std::string> names;
-  if (!reader.has(key)) return names;
-  const auto& list = reader.value(key);
-  if (!list.is_array())
-    throw InputError(reader.locationOf(key) + ": expected an array of coordinate names, got " + describe(list));
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    if (!list[i].is_string())
-      throw InputError(reader.locationOf(key) + "/" + std::to_string(i) +
-                       ": expected a coordinate name (string), got " + describe(list[i]));
-    names.push_back(list[i].get<std::string>());
-  }
-  return names;
-}
-
 // The position in model.independentIndices() of the DOF `name`, entry i of `key`.
 int dofAt(const JsonReader& reader, const Model& model, const std::string& key, std::size_t i, const std::string& name) {
   return dofPosition(model, name, reader.locationOf(key) + "/" + std::to_string(i));
@@ -122,11 +103,9 @@ void resolveDofs(const JsonReader& reader, Options& o, const Model& model, const
   const int f = model.dofCount();
   // A DOF no sensor observes makes its error variance grow without bound; excluded, it just
   // follows the dynamics.
-  std::vector<bool> keep(static_cast<std::size_t>(f), true);
-  for (std::size_t i = 0; i < o.excludedNames.size(); ++i)
-    keep[static_cast<std::size_t>(dofAt(reader, model, "excluded_dofs", i, o.excludedNames[i]))] = false;
-  for (int j = 0; j < f; ++j) (keep[static_cast<std::size_t>(j)] ? o.estimated : o.excluded).push_back(j);
-  if (o.estimated.empty()) throw InputError(reader.locationOf("excluded_dofs") + ": every DOF is excluded");
+  o.estimated = estimatedDofs(reader.locationOf("excluded_dofs"), model, o.excludedNames);
+  for (int j = 0; j < f; ++j)
+    if (std::find(o.estimated.begin(), o.estimated.end(), j) == o.estimated.end()) o.excluded.push_back(j);
   if (!heading.is_null()) {
     // The projected correction updates q̇ to first order at the predicted state and does not
     // pass through the independent velocities that heading_velocity turns.

@@ -22,6 +22,9 @@
 #ifdef HAVE_MBOBS_FILTER_UKF
 #include "ukf.hpp"
 #endif
+#ifdef HAVE_MBOBS_FILTER_SSUKF
+#include "ssukf.hpp"
+#endif
 #ifdef HAVE_MBOBS_FILTER_CEKF
 #include "cekf.hpp"
 #endif
@@ -59,6 +62,9 @@ std::vector<Candidate> candidates() {
 #endif
 #ifdef HAVE_MBOBS_FILTER_UKF
   out.push_back({"UKF", [] { return std::make_unique<mbobs::filters::Ukf>(); }});
+#endif
+#ifdef HAVE_MBOBS_FILTER_SSUKF
+  out.push_back({"SSUKF", [] { return std::make_unique<mbobs::filters::Ssukf>(); }});
 #endif
 #ifdef HAVE_MBOBS_FILTER_CEKF
   out.push_back({"CEKF", [] { return std::make_unique<mbobs::filters::Cekf>(); }});
@@ -131,5 +137,26 @@ TEST_CASE("errorEKF's sequential updates, gates, excluded DOFs and every correct
       for (std::size_t i = 0; i < 10; ++i) filter.step(protocol.measurements[i]);  // warm-up
       CHECK(allocationsOverSteps(filter, protocol.measurements, 10, 60) == 0);
     }
+}
+#endif
+
+#ifdef HAVE_MBOBS_FILTER_SSUKF
+TEST_CASE("SSUKF's steps on several threads, with an excluded DOF, allocate nothing", "[filters][allocation]") {
+  if (!MBOBS_COUNT_ALLOCATIONS) {
+    WARN("allocation counting is disabled under AddressSanitizer");
+    return;
+  }
+  testing::Protocol protocol("fivebar", testing::kCrankEncoders, 3, 0.5);
+  const auto names = protocol.filterModel->coordinateNames();
+  const std::string second = names[static_cast<std::size_t>(protocol.filterModel->independentIndices()[1])];
+  for (const char* integrator : {"trapezoidal", "ali3p"}) {
+    INFO(integrator);
+    auto setup = protocol.setup;
+    setup.parameters = {{"threads", 2}, {"integrator", integrator}, {"excluded_dofs", {second}}};
+    mbobs::filters::Ssukf filter;
+    filter.initialize(setup);
+    for (std::size_t i = 0; i < 10; ++i) filter.step(protocol.measurements[i]);  // warm-up
+    CHECK(allocationsOverSteps(filter, protocol.measurements, 10, 60) == 0);
+  }
 }
 #endif

@@ -2,7 +2,7 @@
 foreach(lib mbobs_model_fourbar mbobs_model_fivebar
             mbobs_sensor_gyroscope mbobs_sensor_encoder mbobs_sensor_accelerometer
             mbobs_sensor_velocity mbobs_sensor_angle
-            mbobs_filter_errorEKF mbobs_filter_errorEKF_FE mbobs_filter_DEKF mbobs_filter_UKF
+            mbobs_filter_errorEKF mbobs_filter_errorEKF_FE mbobs_filter_DEKF mbobs_filter_UKF mbobs_filter_SSUKF
             mbobs_filter_CEKF mbobs_filter_SCKF mbobs_filter_DIEKFpm)
   if(TARGET ${lib})
     target_link_libraries(${MBOBS_TEST_TARGET} PRIVATE ${lib})

@@ -171,7 +171,7 @@ TEST_CASE("UKF: parameters are read strictly and take effect", "[filters][UKF]")
   CHECK(resolved.at("kappa").get<double>() == 0.0);
   CHECK(resolved.at("integrator").get<std::string>() == "trapezoidal");
   CHECK(resolved.at("transition_noise_zpp").get<double>() == Approx(0.0916297857));
-  CHECK(filter.weights().others == Approx(250000.0));
+  CHECK(filter.sigmaPoints().meanWeights()[1] == Approx(250000.0));
   const auto base = protocol.run(makeUkf, nlohmann::json::object(), true);
   for (const auto& parameters : {nlohmann::json{{"alpha", 0.1}}, nlohmann::json{{"beta", 0.0}},
                                  nlohmann::json{{"baumgarte_omega", 20.0}},

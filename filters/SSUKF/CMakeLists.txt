@@ -1,0 +1,5 @@
+add_library(mbobs_filter_SSUKF STATIC ssukf.cpp)
+target_include_directories(mbobs_filter_SSUKF PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mbobs_filter_SSUKF PUBLIC mbobs_filter_UKF PRIVATE mbobs_warnings)
+set_target_properties(mbobs_filter_SSUKF PROPERTIES CXX_VISIBILITY_PRESET hidden)
+mbobs_add_plugin(mbobs_SSUKF SOURCES plugin.cpp LIBRARIES mbobs_filter_SSUKF)
