@@ -5,12 +5,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "aerror_ekf_parameters.hpp"
 #include "choice.hpp"
 
 namespace mbobs::filters {
 namespace {
 const Names<bool> kForms{{"textbook", false}, {"reference", true}};
 }  // namespace
+
+ParameterList AdaptivePlantNoise::parameters() const { return kAerrorEkfParameters; }
 
 void AdaptivePlantNoise::read(JsonReader& reader, const Model&, const std::string&) {
   window_ = reader.integer("adaptation_window", window_);

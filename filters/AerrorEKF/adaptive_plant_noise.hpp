@@ -22,6 +22,7 @@ namespace mbobs::filters {
 class AdaptivePlantNoise final : public FePlantNoise {
 public:
   void read(JsonReader& reader, const Model& model, const std::string& filter) override;
+  ParameterList parameters() const override;
   void writeTo(nlohmann::json& out) const override;
   int extraStates(int) const override { return 0; }
   void initialize(int dofs, double transitionNoiseZpp, Eigen::MatrixXd& P) override;

@@ -8,6 +8,7 @@
 
 #include "mbobs/error.hpp"
 #include "mbobs/estimation.hpp"
+#include "batch_mrf_parameters.hpp"
 #include "mbobs/json_reader.hpp"
 #include "choice.hpp"
 #include "dekf.hpp"
@@ -22,6 +23,7 @@ const Names<bool> kInitialGuess{{"DEKF", false}, {"uncorrected", true}};
 
 BatchMrfOptions BatchMrfOptions::read(const nlohmann::json& parameters, const std::string& location) {
   JsonReader reader(parameters, location);
+  reader.declare(kBatchMrfParameters);
   BatchMrfOptions o;
   o.sigmaAcceleration = reader.positiveNumber("sigma_acceleration", o.sigmaAcceleration);
   o.sigmaPosition = reader.positiveNumber("sigma_position", o.sigmaPosition);

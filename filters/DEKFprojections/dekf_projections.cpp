@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mbobs/error.hpp"
+#include "dekf_projections_parameters.hpp"
 #include "mbobs/json_reader.hpp"
 #include "choice.hpp"
 #include "positive_integer.hpp"
@@ -23,6 +24,7 @@ const Names<bool> kProjection{{"joint", false}, {"reference", true}};
 DekfProjectionsOptions DekfProjectionsOptions::read(const nlohmann::json& parameters, const std::string& location,
                                                     const NoiseParameters& noiseDefaults) {
   JsonReader reader(parameters, location);
+  reader.declare(kDekfProjectionsParameters);
   DekfProjectionsOptions o;
   o.noise = NoiseParameters::read(reader, noiseDefaults);
   const std::string projection = reader.string("projection", "joint");

@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <nlohmann/json.hpp>
 
+#include "diekf_acc_parameters.hpp"
 #include "mbobs/json_reader.hpp"
 #include "positive_integer.hpp"
 
@@ -14,6 +15,7 @@ namespace mbobs::filters {
 DiekfAccOptions DiekfAccOptions::read(const nlohmann::json& parameters, const std::string& location,
                                       const NoiseParameters& noiseDefaults) {
   JsonReader reader(parameters, location);
+  reader.declare(kDiekfAccParameters);
   DiekfAccOptions o;
   o.noise = NoiseParameters::read(reader, noiseDefaults);
   o.accelerationStd = reader.positiveNumber("acceleration_sensor_std", o.accelerationStd);

@@ -22,8 +22,9 @@ inline constexpr auto kErrorEkfParameters = joined(kDofStateNoiseDeclarations, s
      "the first ALI3-P step assumes zero acceleration before it (the reference), or starts from the initial estimate's"},
     {"acceleration_jacobian", PT::choice, "", "\"kinematic\"", "kinematic|dynamic",
      "whether an acceleration reading sees the error state through kinematics only, or also through the forces"},
-    {"transition", PT::choice, "", "\"kinematic\"", "kinematic|dynamic",
-     "the transition matrix: F = [I dt*I; 0 I], or the model linearised at the predicted state"},
+    {"transition", PT::choice, "", "\"kinematic\"", "kinematic|dynamic|exact",
+     "the transition matrix: F = [I dt*I; 0 I], the model linearised at the predicted state, or the exact "
+     "matrix-R Jacobian at the previous corrected estimate (errorEKF_EJ)"},
     {"sensitivity_refresh_steps", PT::integer, "steps", "1", "≥ 1",
      "evaluate the dynamic linearisation every n-th step with readings (with transition dynamic or "
      "quasi_static_dofs only)"},

@@ -18,9 +18,10 @@ const Names<bool> kCorrections{{"first_order", false}, {"position_problem", true
 
 ErrorEkfFeOptions ErrorEkfFeOptions::read(const nlohmann::json& parameters, const std::string& location,
                                           const NoiseParameters& noiseDefaults,
-                                          const std::function<void(JsonReader&)>& variantKeys) {
+                                          const std::function<void(JsonReader&)>& variantKeys,
+                                          ParameterList declaration) {
   JsonReader reader(parameters, location);
-  reader.declare(kErrorEkfFeParameters);
+  reader.declare(declaration);
   ErrorEkfFeOptions o;
   o.noise = NoiseParameters::read(reader, noiseDefaults);
   const std::string formulation = reader.string("formulation", o.formulation);
@@ -49,7 +50,7 @@ void ErrorEkfFe::initialize(const FilterSetup& setup) {
   begin(setup);
   const auto options = ErrorEkfFeOptions::read(
       setup.parameters, parametersLocation(), NoiseParameters::defaultsFor(name(), *model_),
-      [this](JsonReader& reader) { plantNoise_->read(reader, *model_, name()); });
+      [this](JsonReader& reader) { plantNoise_->read(reader, *model_, name()); }, plantNoise_->parameters());
   constantMass_ = model_->hasConstantMassMatrix();
   positionProblemCorrection_ = options.positionProblemCorrection;
   resolved_ = options.resolved();

@@ -33,10 +33,12 @@ struct ErrorEkfFeOptions {
   std::string formulation = "ali3p";       ///< "formulation": "ali3p" | "matrixr"
   bool positionProblemCorrection = false;  ///< "correction": "position_problem" (else "first_order")
   /// Throws InputError naming `location` and the key. `variantKeys` reads a variant's own keys
-  /// from the same reader, before unknown keys are refused.
+  /// from the same reader, before unknown keys are refused; `declaration` is the whole table read
+  /// against (FePlantNoise::parameters()).
   static ErrorEkfFeOptions read(const nlohmann::json& parameters, const std::string& location,
                                 const NoiseParameters& noiseDefaults,
-                                const std::function<void(JsonReader&)>& variantKeys = {});
+                                const std::function<void(JsonReader&)>& variantKeys,
+                                ParameterList declaration);
   nlohmann::json resolved() const;
 };
 

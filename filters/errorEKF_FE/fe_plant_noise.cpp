@@ -1,6 +1,10 @@
 #include "fe_plant_noise.hpp"
 
+#include "error_ekf_fe_parameters.hpp"
+
 namespace mbobs::filters {
+
+ParameterList WhitePlantNoise::parameters() const { return kErrorEkfFeParameters; }
 
 FePlantNoise::~FePlantNoise() = default;
 

@@ -11,6 +11,7 @@
 
 #include "mbobs/json_reader.hpp"
 #include "mbobs/model.hpp"
+#include "mbobs/parameters.hpp"
 
 namespace mbobs::filters {
 
@@ -20,6 +21,8 @@ public:
   /// Reads its own keys from the filter's parameters (before the reader's finish()), for the
   /// filter called `filter` on `model` (tuning-table defaults by model.name()).
   virtual void read(JsonReader& reader, const Model& model, const std::string& filter) = 0;
+  /// The filter's whole parameter table with this model's keys (errorEKF_FE's plus its own).
+  virtual ParameterList parameters() const = 0;
   /// Its keys with the values in force.
   virtual void writeTo(nlohmann::json& out) const = 0;
   /// Entries it appends to the error state (0, or 3f for a noise state).
@@ -40,6 +43,7 @@ public:
 class WhitePlantNoise final : public FePlantNoise {
 public:
   void read(JsonReader&, const Model&, const std::string&) override {}
+  ParameterList parameters() const override;
   void writeTo(nlohmann::json&) const override {}
   int extraStates(int) const override { return 0; }
   void initialize(int dofs, double transitionNoiseZpp, Eigen::MatrixXd& P) override;

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "error_ekf_shaping_parameters.hpp"
 #include "choice.hpp"
 #include "demo_tuning.hpp"
 #include "dof_names.hpp"
@@ -54,6 +55,8 @@ ShapingOptions ShapingOptions::read(JsonReader& reader, const Model& model, cons
   o.referenceLayout = chosen(reader, "noise_state_layout", layout, kLayouts);
   return o;
 }
+
+ParameterList ShapedPlantNoise::parameters() const { return kErrorEkfShapingParameters; }
 
 void ShapedPlantNoise::read(JsonReader& reader, const Model& model, const std::string& filter) {
   // The demo's σ_zpp per mechanism are tuning data, read and checked as parameters are.

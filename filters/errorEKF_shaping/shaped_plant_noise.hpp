@@ -36,6 +36,7 @@ struct ShapingOptions {
 class ShapedPlantNoise final : public FePlantNoise {
 public:
   void read(JsonReader& reader, const Model& model, const std::string& filter) override;
+  ParameterList parameters() const override;
   void writeTo(nlohmann::json& out) const override;
   int extraStates(int dofs) const override { return 3 * dofs; }
   void initialize(int dofs, double transitionNoiseZpp, Eigen::MatrixXd& P) override;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "accelerometer_3pt_parameters.hpp"
 #include "sensor_support.hpp"
 
 namespace mbobs::sensors {
@@ -50,6 +51,7 @@ Accelerometer3pt::Setup Accelerometer3pt::readSetup(const Model& model, const nl
   s.name = sensorLabel(pluginName, parameters);
   const std::string location = sensorLocation(s.name);
   JsonReader reader(parameters, location);
+  reader.declare(kAccelerometer3ptParameters);
   const auto common = readCommonParameters(
       reader, defaultSigma, "a body of model '" + model.name() + "': " + bodyList(model));
   const std::string pointBody = reader.string("point_body", common.attach);

@@ -1,4 +1,5 @@
 #include "accelerometer_3pt.hpp"
+#include "accelerometer_3pt_parameters.hpp"
 #include "mbobs/export_plugin.hpp"
 
 namespace {
@@ -9,7 +10,7 @@ const mbobs::PluginDescriptor* describe() {
   static const mbobs::PluginDescriptor descriptor{
       mbobs::kPluginAbiVersion, mbobs::PluginKind::sensor, "accelerometer_3pt", "1.0.0",
       "Three-point accelerometer: a moving point's acceleration along a body's direction (m/s^2)",
-      nullptr, &create, nullptr};
+      nullptr, &create, nullptr, mbobs::sensors::kAccelerometer3ptParameters};
   return &descriptor;
 }
 }  // namespace

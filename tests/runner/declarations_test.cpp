@@ -63,7 +63,9 @@ TEST_CASE("every model, sensor and filter plugin declares its parameters in a we
   }
   for (const char* name : {"fourbar", "fivebar", "pendulum-chain", "nbar-chain", "planar", "vehicle", "single_track",
                            "gyroscope", "encoder", "angle", "velocity", "accelerometer", "imu", "gps", "body_velocity",
-                           "wheel_encoder", "errorEKF", "errorEKF_FE", "CEKF", "DEKF", "UKF", "SCKF", "DIEKFpm"})
+                           "wheel_encoder", "accelerometer_3pt", "errorEKF", "errorEKF_FE", "CEKF", "DEKF", "UKF", "SCKF",
+                           "DIEKFpm", "errorEKF_EJ", "Direct_eEKF_FJ", "Direct_eEKF_FE", "AerrorEKF", "errorEKF_shaping",
+                           "DEKFprojections", "CEKF_TR", "DIEKFacc", "BatchMRF", "SSUKF"})
     CHECK(names.count(name) == 1);
 }
 
