@@ -24,7 +24,7 @@ std::string joined(const std::vector<std::string>& names) {
   return out.empty() ? "none" : out;
 }
 
-std::string number(double value) {
+std::string shortNumber(double value) {
   std::ostringstream out;
   out.precision(6);
   out << value;
@@ -151,10 +151,10 @@ void applyBounds(const std::vector<TuneBounds>& bounds, std::vector<TuneParamete
       }() + ")");
     if (!(std::isfinite(b.lower) && std::isfinite(b.upper) && b.lower > 0.0))
       throw InputError("--bounds: " + b.key + ": expected bounds > 0 (the search runs on a log scale), got " +
-                       number(b.lower) + ":" + number(b.upper));
+                       shortNumber(b.lower) + ":" + shortNumber(b.upper));
     if (!(b.upper > b.lower))
-      throw InputError("--bounds: " + b.key + ": expected LO < HI, got an empty range " + number(b.lower) + ":" +
-                       number(b.upper));
+      throw InputError("--bounds: " + b.key + ": expected LO < HI, got an empty range " + shortNumber(b.lower) + ":" +
+                       shortNumber(b.upper));
     it->lower = b.lower;
     it->upper = b.upper;
   }
@@ -258,7 +258,7 @@ TunePlan planTuning(const Experiment& e, const TuneOptions& options) {
 std::string TuneObjective::name() const {
   switch (kind) {
     case Kind::rmse: return "rmse";
-    case Kind::weighted: return "rmse:" + number(weights[0]) + "," + number(weights[1]) + "," + number(weights[2]);
+    case Kind::weighted: return "rmse:" + shortNumber(weights[0]) + "," + shortNumber(weights[1]) + "," + shortNumber(weights[2]);
     case Kind::output: return "output:" + output;
     case Kind::nees: return "nees";
     case Kind::nis: return "nis";

@@ -14,13 +14,13 @@ using report_text::fmt;
 using report_text::md;
 
 /// A figure of the JSON: null when not finite (JSON has no NaN).
-nlohmann::json number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+nlohmann::json jsonNumber(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 nlohmann::json figures(const TuneEvaluation* e) {
   if (e == nullptr) return nullptr;
   nlohmann::json perRun = nlohmann::json::array();
-  for (const double x : e->perRun) perRun.push_back(number(x));
-  return {{"objective", number(e->objective)}, {"runs", e->runs}, {"failed", e->failed + e->undefined},
+  for (const double x : e->perRun) perRun.push_back(jsonNumber(x));
+  return {{"objective", jsonNumber(e->objective)}, {"runs", e->runs}, {"failed", e->failed + e->undefined},
           {"per_run", perRun}};
 }
 nlohmann::json figures(const std::optional<TuneEvaluation>& e) { return figures(e ? &*e : nullptr); }
@@ -66,17 +66,17 @@ nlohmann::json tunedJson(const TuneOutcome& o) {
   const auto* after = bestEvaluation(o);
   nlohmann::json objective = {
       {"name", plan.options.objective.name()},
-      {"before", before ? number(before->objective) : nullptr},
-      {"after", after ? number(after->objective) : nullptr},
-      {"held_out_before", o.heldOutBefore ? number(o.heldOutBefore->objective) : nullptr},
-      {"held_out_after", o.heldOutAfter ? number(o.heldOutAfter->objective) : nullptr},
+      {"before", before ? jsonNumber(before->objective) : nullptr},
+      {"after", after ? jsonNumber(after->objective) : nullptr},
+      {"held_out_before", o.heldOutBefore ? jsonNumber(o.heldOutBefore->objective) : nullptr},
+      {"held_out_after", o.heldOutAfter ? jsonNumber(o.heldOutAfter->objective) : nullptr},
       {"failure_penalty", kTuneFailurePenalty},
       {"runs", {{"before", figures(before)},
                 {"after", figures(after)},
                 {"held_out_before", figures(o.heldOutBefore)},
                 {"held_out_after", figures(o.heldOutAfter)}}}};
   if (plan.overrideValues) {
-    objective["held_out_override"] = o.heldOutOverride ? number(o.heldOutOverride->objective) : nullptr;
+    objective["held_out_override"] = o.heldOutOverride ? jsonNumber(o.heldOutOverride->objective) : nullptr;
     objective["runs"]["held_out_override"] = figures(o.heldOutOverride);
   }
   nlohmann::json searched = nlohmann::json::array();
@@ -84,7 +84,7 @@ nlohmann::json tunedJson(const TuneOutcome& o) {
     const auto& p = plan.parameters[i];
     searched.push_back({{"key", p.key}, {"lower", p.lower}, {"upper", p.upper}, {"start", p.start},
                         {"search_start", p.searchStart}, {"found", o.found.empty() ? p.start : o.found[i]}});
-    if (plan.overrideValues) searched.back()["override"] = number((*plan.overrideValues)[i]);
+    if (plan.overrideValues) searched.back()["override"] = jsonNumber((*plan.overrideValues)[i]);
   }
   const auto& set = o.experiment->sensorSets[static_cast<std::size_t>(plan.sensorSet)];
   nlohmann::json out = {
