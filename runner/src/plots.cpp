@@ -322,11 +322,14 @@ std::string studyPlotScript(const Experiment& e, const std::vector<std::string>&
   const int n = static_cast<int>(titles.size());
   const int columns = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
   const int rows = (n + columns - 1) / columns;
-  // The panels above, one legend for all of them in a strip below.
-  const double legend = 0.1 / rows + 0.04, top = 0.94;
+  // The panels above, one legend for all of them in a strip below, tall enough for its rows (the
+  // Pareto front's entry and one per filter, four to a row).
+  const int keyColumns = std::min(filters + 1, 4), keyRows = (filters + 1 + keyColumns - 1) / keyColumns;
+  const int legendPixels = 24 * keyRows + 70, heightPixels = 470 * rows + 70 + legendPixels;
+  const double legend = static_cast<double>(legendPixels) / heightPixels, top = 1.0 - 50.0 / heightPixels;
   const double width = 1.0 / columns, height = (top - legend) / rows;
   std::ostringstream s;
-  s << "set terminal pngcairo size " << std::max(960, 640 * columns) << "," << 470 * rows + 140
+  s << "set terminal pngcairo size " << std::max(960, 640 * columns) << "," << heightPixels
     << " noenhanced font ',10'\n"
     << "set encoding utf8\n"
     << "set output " << gnuplotString(png) << "\n"
@@ -349,7 +352,8 @@ std::string studyPlotScript(const Experiment& e, const std::vector<std::string>&
   // The legend: the same symbols at no data, in a panel without axes.
   s << "set origin 0,0\nset size 1," << legend << "\nunset title\nunset logscale\nunset border\nunset tics\n"
     << "unset xlabel\nunset ylabel\nunset grid\nset offsets 0,0,0,0\nset xrange [0:1]\nset yrange [0:1]\n"
-    << "set key center center horizontal maxrows 2 box font ',10'\nplot NaN with lines lw 1.5 dt 2 lc rgb '#555555' "
+    << "set key center center horizontal maxcols " << keyColumns << " maxrows " << keyRows
+    << " box font ',10'\nplot NaN with lines lw 1.5 dt 2 lc rgb '#555555' "
        "title 'Pareto front'";
   for (int f = 0; f < filters; ++f)
     s << ", NaN with points pt " << pointTypes[f % 6] << " ps 1.6 lc rgb '" << colours[f % 10] << "' title "
