@@ -482,7 +482,13 @@ TEST_CASE("the comparison studies on fourbar.json and fivebar.json give the ship
     Sandbox box;
     auto experiment = nlohmann::json::parse(readFile(sourceDir() + "/configs/comparison-" + mechanism + ".json"));
     experiment["timing_repetitions"] = 1;
+    experiment["repetitions"] = 1;  // the model terms are the same in every noise realisation
     experiment["output"] = {{"plots", false}, {"history_csv", false}};
+    // CEKF_TR and BatchMRF cost milliseconds a step (most of this test under the sanitizers) and
+    // evaluate no model term that CEKF and DEKF, which they build on, do not.
+    auto& filters = experiment["filters"];
+    for (auto f = filters.begin(); f != filters.end();)
+      f = (*f)["plugin"] == "CEKF_TR" || (*f)["plugin"] == "BatchMRF" ? filters.erase(f) : f + 1;
     std::ofstream(box.work / "shipped.json") << experiment.dump();
     experiment["model"] = {{"plugin", "planar"},
                            {"parameters", {{"mechanism", sourceDir() + "/configs/mechanisms/" + mechanism + ".json"}}}};
