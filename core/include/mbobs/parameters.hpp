@@ -10,6 +10,7 @@
 #include <array>
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
@@ -69,6 +70,19 @@ constexpr std::array<ParameterDeclaration, N + M> joined(const std::array<Parame
   for (std::size_t i = 0; i < N; ++i) out[i] = a[i];
   for (std::size_t i = 0; i < M; ++i) out[N + i] = b[i];
   return out;
+}
+
+/// A table with one key's declared default (JSON text) and meaning replaced: a plugin that is
+/// another's with a different default (CEKF_TR's tolerance, errorEKF_EJ's transition).
+template <std::size_t N>
+constexpr std::array<ParameterDeclaration, N> withDefault(std::array<ParameterDeclaration, N> table, const char* key,
+                                                          const char* fallback, const char* meaning) {
+  for (auto& p : table)
+    if (std::string_view(p.key) == key) {
+      p.fallback = fallback;
+      p.meaning = meaning;
+    }
+  return table;
 }
 
 /// "a number > 0", "one of \"batch\", \"sequential\"", ... (the allowed range, for people).
