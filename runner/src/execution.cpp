@@ -19,7 +19,9 @@
 #include "mbobs/simulation.hpp"
 
 namespace mbobs::runner {
-namespace {
+// Named, not anonymous: StudySession::State holds one, and in a unity batch a class with external
+// linkage may not have a member of an anonymous-namespace type (GCC's -Wsubobject-linkage).
+namespace execution_detail {
 
 /// The ground truth of each model error and filter model (StudyFactory::modelSlot), made by the
 /// first run that needs it: simulated, or (with a "log") the log's truth and the uncorrected
@@ -76,6 +78,10 @@ private:
   std::size_t slots_;
   std::unique_ptr<Entry[]> entries_;
 };
+
+}  // namespace execution_detail
+using execution_detail::GroundTruthCache;
+namespace {
 
 /// Sums of squared output errors and the steps they cover, per output.
 struct OutputSums {
