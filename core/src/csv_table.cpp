@@ -12,8 +12,11 @@
 #include <system_error>
 #include <unordered_map>
 
+#include <unistd.h>
+
 #include "mbobs/json_reader.hpp"
 #include "mbobs/text.hpp"
+#include "regular_file.hpp"
 
 namespace mbobs {
 namespace {
@@ -482,11 +485,12 @@ void CsvLines::checkRow(std::size_t rows, std::size_t columns) const {
 std::unique_ptr<CsvLines> CsvLines::open(const std::filesystem::path& file, const CsvLimits& limits,
                                          const std::string& cannotOpen) {
   const std::string name = file.string();
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) throw InputError(name + ": cannot read: it is a folder, not a file");
-  std::FILE* stream = std::fopen(name.c_str(), "rb");
-  if (stream == nullptr)
-    throw InputError(name + ": " + (cannotOpen.empty() ? "cannot read: " + std::string(std::strerror(errno)) : cannotOpen));
+  const int fd = detail::openRegularFile(name, cannotOpen);
+  std::FILE* stream = ::fdopen(fd, "rb");
+  if (stream == nullptr) {
+    ::close(fd);
+    throw InputError(name + ": cannot read: " + std::string(std::strerror(errno)));
+  }
   try {
     return std::make_unique<FileLines>(stream, name, limits);
   } catch (...) {

@@ -7,9 +7,9 @@
 #include <set>
 #include <vector>
 
-#include <fcntl.h>
-#include <sys/stat.h>
 #include <unistd.h>
+
+#include "regular_file.hpp"
 
 namespace mbobs {
 namespace {
@@ -55,14 +55,6 @@ std::size_t locateTrouble(std::string_view text, bool depth) {
     }
   }
   return std::string_view::npos;
-}
-
-std::string fileKind(mode_t mode) {
-  if (S_ISCHR(mode)) return "a character device";
-  if (S_ISBLK(mode)) return "a block device";
-  if (S_ISFIFO(mode)) return "a FIFO";
-  if (S_ISSOCK(mode)) return "a socket";
-  return "not a file";
 }
 
 [[noreturn]] void notJson(const std::string& file, const std::string& what) {
@@ -177,17 +169,8 @@ json parseStrictJson(std::string_view text, const std::string& file) {
 }
 
 json readStrictJsonFile(const std::string& path) {
-  // Opened without blocking (a FIFO would wait for a writer), then only a regular file is read,
-  // and at most kMaxJsonFileBytes of it: /dev/zero or /dev/urandom would never end.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) throw InputError(path + ": cannot read: " + std::strerror(errno));
-  struct stat info {};
-  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
-    const bool folder = S_ISDIR(info.st_mode);
-    ::close(fd);
-    throw InputError(path + ": cannot read: " +
-                     (folder ? std::string("it is a folder, not a file") : "it is not a regular file (" + fileKind(info.st_mode) + ")"));
-  }
+  // Only a regular file, never blocking on open, and at most kMaxJsonFileBytes of it.
+  const int fd = detail::openRegularFile(path);
   std::string text;
   char buffer[1 << 16];
   for (;;) {

@@ -3,6 +3,7 @@
 // was expected, what was found), read from small files written into a temporary folder; and what
 // is tolerated (CRLF, trailing empty lines, a byte-order mark, spaces), the presence mask of empty
 // cells, the limits, and that reading a file in chunks gives the same table as reading the text.
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -200,6 +201,18 @@ TEST_CASE("csv: refused: a missing file or a folder", "[csv]") {
         missing.string() + ": cannot read: No such file or directory");
   CHECK(rejection([&] { mbobs::readCsvTable(folder.path, logSchema()); }) ==
         folder.path.string() + ": cannot read: it is a folder, not a file");
+}
+
+TEST_CASE("csv: refused at once: a device or a FIFO where a file is expected", "[csv]") {
+  // A FIFO without a writer: refused, not waited on (open() itself would block).
+  TempFolder folder;
+  const fs::path fifo = folder.path / "log.csv";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  CHECK(rejection([&] { mbobs::readCsvTable(fifo, logSchema()); }) ==
+        fifo.string() + ": cannot read: it is not a regular file (a FIFO)");
+  // Read to its end, /dev/zero would only stop at the line-length limit, /dev/urandom at the row one.
+  CHECK(rejection([&] { mbobs::readCsvTable("/dev/urandom", logSchema()); }) ==
+        "/dev/urandom: cannot read: it is not a regular file (a character device)");
 }
 
 TEST_CASE("csv: refused: an empty file, or one with only empty lines", "[csv]") {

@@ -19,7 +19,7 @@ if(MBOBS_FUZZ)
     ${PROJECT_SOURCE_DIR}/core/src/json_reader.cpp ${PROJECT_SOURCE_DIR}/core/src/json_text.cpp
     ${PROJECT_SOURCE_DIR}/core/src/model_errors.cpp ${PROJECT_SOURCE_DIR}/core/src/sensor_spec.cpp
     ${PROJECT_SOURCE_DIR}/core/src/text.cpp ${PROJECT_SOURCE_DIR}/core/src/time_series.cpp
-    ${PROJECT_SOURCE_DIR}/core/src/parameters.cpp
+    ${PROJECT_SOURCE_DIR}/core/src/parameters.cpp ${PROJECT_SOURCE_DIR}/core/src/regular_file.cpp
     ${PROJECT_SOURCE_DIR}/runner/src/experiment.cpp ${PROJECT_SOURCE_DIR}/runner/src/json_path.cpp
     ${PROJECT_SOURCE_DIR}/runner/src/json_values.cpp ${PROJECT_SOURCE_DIR}/runner/src/grid.cpp
     ${PROJECT_SOURCE_DIR}/runner/src/results.cpp ${PROJECT_SOURCE_DIR}/runner/src/shard_merge.cpp
