@@ -3,10 +3,9 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Cholesky>
-
 #include "diekf_pm_parameters.hpp"
 #include "full_state_options.hpp"
+#include "small_cholesky.hpp"
 
 namespace mbobs::filters {
 namespace {
@@ -103,26 +102,27 @@ void DiekfPm::step(const Measurement& measurement) {
     err = c_.norm();
     HP.noalias() = H * Pm_;
     Eigen::Ref<Eigen::MatrixXd> S = S_.topLeftCorner(rows, rows);
-    S.noalias() = HP * H.transpose();
+    S.triangularView<Eigen::Lower>() = HP * H.transpose();  // the factorization reads only this triangle
     S.diagonal() += cov_.head(rows);
-    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(S);
-    if (llt.info() != Eigen::Success || !llt.matrixLLT().allFinite()) {  // (LLT passes a NaN)
+    if (!choleskyInPlace(S)) {
       ++health_.notPositiveDefinite;
       haveGain = false;  // no consistent gain for the covariance: keep P⁻
       break;
     }
-    // X ← X⁻ + K (ν − H (X⁻ − X)),  Kᵀ = S⁻¹ H P⁻.
-    Kt = HP;
-    llt.solveInPlace(Kt);
+    // X ← X⁻ + K (ν − H (X⁻ − X)) = X⁻ + (H P⁻)ᵀ S⁻¹ (ν − H (X⁻ − X)): one solve for a vector
+    // per iteration; the gain itself only for the covariance, from the last factor.
     dX_ = Xm_ - X_;
     v.noalias() -= H * dX_;
+    choleskySolveInPlace(S, v);
     X_ = Xm_;
-    X_.noalias() += Kt.transpose() * v;
+    X_.noalias() += HP.transpose() * v;
     haveGain = true;
   }
   if (err > options_.constraintTolerance && iteration >= options_.maxIterations) ++health_.nonConvergedIterations;
-  // 3. Covariance with the last gain; accelerations at the estimate.
+  // 3. Covariance with the last gain, Kᵀ = S⁻¹ H P⁻; accelerations at the estimate.
   if (haveGain) {
+    Kt = HP;
+    choleskySolveInPlace(S_.topLeftCorner(rows, rows), Kt);
     P_ = Pm_;
     P_.noalias() -= Kt.transpose() * HP;
     symmetrize(P_);

@@ -2,9 +2,8 @@
 
 #include <cmath>
 
-#include <Eigen/Cholesky>
-
 #include "full_state_options.hpp"
+#include "small_cholesky.hpp"
 #include "sckf_parameters.hpp"
 
 namespace mbobs::filters {
@@ -87,14 +86,13 @@ void Sckf::step(const Measurement& measurement) {
       if (iteration > 0) DP_.noalias() = D_ * P_;
       S_.noalias() = DP_ * D_.transpose();
       S_ += xi_;
-      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(S_);
-      if (llt.info() != Eigen::Success || !llt.matrixLLT().allFinite()) {  // (LLT passes a NaN)
+      if (!choleskyInPlace(S_)) {
         ++health_.notPositiveDefinite;
         break;
       }
       // Kᵀ = (D P Dᵀ + ξ)⁻¹ D P;  X ← X − K r;  P ← P − K D P.
       Kt_ = DP_;
-      llt.solveInPlace(Kt_);
+      choleskySolveInPlace(S_, Kt_);
       dx_.noalias() = Kt_.transpose() * r_;
       state_.q -= dx_.head(n);
       state_.qp -= dx_.tail(n);
