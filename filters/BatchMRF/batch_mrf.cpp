@@ -50,7 +50,6 @@ nlohmann::json BatchMrfOptions::resolved() const {
 void BatchMrf::initialize(const FilterSetup& setup) {
   refuseGates(setup);
   begin(setup);
-  requireScleronomic("its state problems assume Φ(q) = 0");
   options_ = BatchMrfOptions::read(setup.parameters, parametersLocation());
   setup_ = setup;
   resolved_ = options_.resolved();
@@ -61,6 +60,7 @@ void BatchMrf::initialize(const FilterSetup& setup) {
   layout_ = dofStateLayout(f, true);
   accelerations_ = makeMatrixR(*model_);
   derivatives_ = std::make_unique<KinematicDerivatives>(*model_);
+  initialTime_ = state_.t;
   zInit_.resize(f);
   const auto& ind = model_->independentIndices();
   for (int i = 0; i < f; ++i) zInit_[i] = state_.q[ind[static_cast<std::size_t>(i)]];
@@ -124,12 +124,13 @@ void BatchMrf::nodeState(const Eigen::VectorXd& x, std::size_t t) {
   auto& s = states_[t];
   const auto base = static_cast<Eigen::Index>(3 * f * t);
   for (int i = 0; i < f; ++i) s.q[ind[static_cast<std::size_t>(i)]] = x[base + i];
+  s.t = initialTime_ + static_cast<double>(t) * dt_;
   auto& kinematics = derivatives_->kinematics();
+  kinematics.setTime(s.t);  // the node's Φ(q) = b(t), Φq q̇ = ḃ, Φq q̈ = b̈ − Φ̇q q̇
   if (!kinematics.solvePosition(s.q).converged)
     throw NumericalError("filter 'BatchMRF': the position problem did not converge at step " + std::to_string(t));
   kinematics.solveVelocity(x.segment(base + f, f), s.qp);
   kinematics.solveAcceleration(s.qp, x.segment(base + 2 * f, f), s.qpp);
-  s.t = static_cast<double>(t) * dt_;
 }
 
 double BatchMrf::linearise(const Eigen::VectorXd& x, const std::vector<Measurement>& readings) {

@@ -37,7 +37,8 @@
 ///   sigma_velocity (deg(0.5) rad/s), sigma_initial_position (deg(20) rad): all > 0;
 ///   max_iterations (50, ≥ 1), tolerance (1e-5, > 0), initial_damping (1e4, ≥ 0),
 ///   damping_factor (0.3, > 0), initial_guess ("DEKF" | "uncorrected").
-/// Scleronomic constraints only; gates are not supported.
+/// Driving constraints Φ(q) = b(t): each node's problems are solved at its time t₀ + tΔt with
+/// b, ḃ and b̈ there (the matrix-R z̈_model too). Gates are not supported.
 #include <memory>
 #include <vector>
 
@@ -100,6 +101,7 @@ private:
   FilterSetup setup_;  // for the DEKF of the initial guess
   std::unique_ptr<AccelerationSolver> accelerations_;
   std::unique_ptr<KinematicDerivatives> derivatives_;
+  double initialTime_ = 0.0;  ///< s, the time of node 0
   Eigen::VectorXd zInit_, variance_, predicted_, innovation_, qppModel_;
   Eigen::MatrixXd hq_, hqp_, hqpp_, hz_, hzp_, hzpp_;
   std::vector<State> states_;

@@ -52,8 +52,6 @@ void Cekf::initialize(const FilterSetup& setup) {
   riccatiSubsteps_ = options.riccatiSubsteps;
   exactCoupling_ = options.exactCoupling;
   referenceInnovationSign_ = options.referenceInnovationSign;
-  requireScleronomic("its dependent-coordinate problems assume Φ(q) = 0");
-  requireConstantMassMatrix();
   const int n = model_->coordinateCount();
   const int m = model_->constraintCount();
   const int f = model_->dofCount();
@@ -66,6 +64,8 @@ void Cekf::initialize(const FilterSetup& setup) {
   resolved_ = options.resolved();
   layout_ = dofStateLayout(f);
 
+  driven_ = model_->hasDrivingConstraints();
+  constantMass_ = model_->hasConstantMassMatrix();
   kin_ = std::make_unique<Kinematics>(*model_);
   deriv_ = std::make_unique<KinematicDerivatives>(*model_);
   reducedLu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(f);
@@ -118,6 +118,7 @@ void Cekf::initialize(const FilterSetup& setup) {
   w_2f_.resize(2 * f);
   qn_.resize(n);
   qpn_.resize(n);
+  particular_n_.resize(n);
   qppPrev_.resize(n);
   zpp_.resize(f);
   c_.resize(m);
@@ -139,9 +140,9 @@ Eigen::VectorXd Cekf::lastInnovation() const {
 }
 
 void Cekf::evaluateJacobian(const Eigen::VectorXd& q, const Eigen::VectorXd& qp,
-                            const Eigen::VectorXd& qpp) {
+                            const Eigen::VectorXd& qpp, double t) {
   const int f = model_->dofCount();
-  deriv_->compute(q, qp, qpp);
+  deriv_->compute(q, qp, qpp, t);
   sensors_->jacobians(q, qp, qpp, hq_, hqp_, hqpp_);
   deriv_->independentJacobians(hq_, hqp_, hqpp_, hz_, hzp_, hzpp_);
   for (int j = 0; j < available_; ++j) {
@@ -164,6 +165,7 @@ void Cekf::evaluateInnovation(const Eigen::VectorXd& q, const Eigen::VectorXd& q
 void Cekf::linearise(const Eigen::VectorXd& q, const Eigen::VectorXd& qp, double t) {
   const int f = model_->dofCount();
   const auto& R = deriv_->R();  // at q
+  if (!constantMass_) model_->massMatrix(q, M_);
   for (int i = 0; i < f; ++i) {
     auto& G = G_[static_cast<std::size_t>(i)];
     deriv_->rColumnJacobian(i, G);
@@ -205,18 +207,27 @@ void Cekf::linearise(const Eigen::VectorXd& q, const Eigen::VectorXd& qp, double
 }
 
 const Eigen::MatrixXd& Cekf::newtonSensorJacobian(bool current) {
-  if (!current) evaluateJacobian(qn_, qpn_, qppPrev_);
+  if (!current) evaluateJacobian(qn_, qpn_, qppPrev_, kin_->time());
   return Ha_;
+}
+
+void Cekf::matrixRVelocity(ConstVectorRef zp, Eigen::VectorXd& qp) {
+  qp.noalias() = kin_->R() * zp;
+  if (!driven_) return;
+  kin_->applyS(kin_->drivingRate(), particular_n_);  // Φq q̇ = ḃ: the particular part S ḃ
+  qp += particular_n_;
 }
 
 void Cekf::reducedDynamics(const Eigen::VectorXd& qp) {
   const auto& R = kin_->R();
+  if (!constantMass_) model_->massMatrix(kin_->configuration(), M_);
   MR_.noalias() = M_ * R;
   Mbar_.noalias() = R.transpose() * MR_;
   reducedLu_.compute(Mbar_);
-  // Sc = accel_problem(q, q̇, 0), c = −Φ̇q q̇.
+  // Sc = accel_problem(q, q̇, 0), c = −Φ̇q q̇ (+ b̈ for driving constraints).
   model_->constraintJacobianDotTimesVelocity(kin_->configuration(), qp, c_);
   c_ = -c_;
+  if (driven_) c_ += kin_->drivingAcceleration();
   kin_->applyS(c_, Sc_);
   w_n_ = Q_;
   w_n_.noalias() -= M_ * Sc_;
@@ -254,7 +265,7 @@ void Cekf::step(const Measurement& measurement) {
 
   // 1. Linearisation at the previous estimate (H there only if readings are applied).
   if (k > 0)
-    evaluateJacobian(state_.q, state_.qp, state_.qpp);
+    evaluateJacobian(state_.q, state_.qp, state_.qpp, state_.t);
   else
     deriv_->kinematics().setConfiguration(state_.q);
   linearise(state_.q, state_.qp, state_.t);
@@ -282,9 +293,10 @@ void Cekf::step(const Measurement& measurement) {
   Xdn_ = Xd_;
   qn_ = state_.q;
   for (int i = 0; i < f; ++i) qn_[ind[static_cast<std::size_t>(i)]] = Xn_[i];
-  if (!kin_->solvePosition(qn_).converged) ++health_.nonConvergedIterations;
-  qpn_.noalias() = kin_->R() * Xn_.tail(f);
   const double tNext = state_.t + dt_;
+  kin_->setTime(tNext);  // the problems of this step: Φ(q) = b(t⁺), Φq q̇ = ḃ(t⁺), Φq q̈ = b̈(t⁺) − Φ̇q q̇
+  if (!kin_->solvePosition(qn_).converged) ++health_.nonConvergedIterations;
+  matrixRVelocity(Xn_.tail(f), qpn_);
   model_->forces(qn_, qpn_, tNext, Q_);  // kept for the whole step (as mbeEstimatorCEKF)
   reducedDynamics(qpn_);
   w_f_.noalias() = reducedLu_.solve(Qbar_);
@@ -293,7 +305,7 @@ void Cekf::step(const Measurement& measurement) {
   // 4. Continuous-time gain K = P⁺ Hᵀ Rn⁻¹, fixed for the step; ν = ŷ − y.
   bool jacobianCurrent = false;
   if (k > 0) {
-    evaluateJacobian(qn_, qpn_, qppPrev_);
+    evaluateJacobian(qn_, qpn_, qppPrev_, tNext);
     jacobianCurrent = true;
     auto K = K_.leftCols(k);
     K.noalias() = Pn_ * Ha_.topRows(k).transpose();
@@ -328,7 +340,7 @@ void Cekf::step(const Measurement& measurement) {
     for (int i = 0; i < f; ++i) qn_[ind[static_cast<std::size_t>(i)]] = Xn_[i];
     if (!kin_->solvePosition(qn_).converged) ++health_.nonConvergedIterations;
     reducedDynamics(qpn_);  // Sc with the previous iterate's q̇, Q unchanged (as mbeEstimatorCEKF)
-    qpn_.noalias() = kin_->R() * Xn_.tail(f);
+    matrixRVelocity(Xn_.tail(f), qpn_);
     jacobianCurrent = false;
     if (k > 0) evaluateInnovation(qn_, qpn_, qppPrev_, measurement);
     error = residual();

@@ -26,6 +26,15 @@
 /// K2ν term; plant noise is used as a continuous PSD, never discretised; Rn = diag((κσ)²) is
 /// used as a continuous measurement PSD too.
 ///
+/// Driving constraints Φ(q) = b(t) (a car's steering; the reference has none) and a mass matrix
+/// M(q) (the car's). The step's kinematic problems are at t⁺ = t + Δt: Φ(q⁺) = b(t⁺); Φq q̇ = ḃ
+/// splits q̇ = R ż + S ḃ (S ḃ: Φd⁻¹ḃ on the dependent rows, 0 on the DOFs, the particular part,
+/// since Φq R = 0 and Φq S = I); Φq q̈ = b̈ − Φ̇q q̇ gives q̈ = R z̈ + S c with c = b̈ − Φ̇q q̇, so
+/// M̄ z̈ = Rᵀ(Q − M S c) keeps its form with that c. Φq does not depend on t, so R, G_i, Ṙ = Σ G_i q̇
+/// and F keep their expressions; F, like the reference's, leaves out ∂(S c)/∂z, and here also
+/// ∂(S ḃ)/∂z and ∂M/∂q (M is evaluated at each configuration, F and the Newton matrix treat it
+/// as locally constant). With b ≡ 0 and constant M every number is the reference's.
+///
 /// Readings: only the channels with a reading (and a finite value) enter H, K and ν; with no
 /// reading K = 0 and the loop solves the trapezoidal step of the bare model. (The reference keeps
 /// K·H of every channel in the Newton Jacobian at a step without readings while ν = 0: that only
@@ -118,16 +127,19 @@ protected:
   /// The parameter table read against (its defaults are defaultOptions()'s).
   virtual ParameterList declaredParameters() const;
 
-  /// H (available rows, [dh/dz, dh/dż]) at (q, q̇, q̈) into Ha_.
+  /// H (available rows, [dh/dz, dh/dż]) at (q, q̇, q̈) and time t (s) into Ha_.
   void evaluateJacobian(const Eigen::VectorXd& q, const Eigen::VectorXd& qp,
-                        const Eigen::VectorXd& qpp);
+                        const Eigen::VectorXd& qpp, double t);
   /// ν = ŷ − y on the available channels at (q, q̇, q̈) into nu_.
   void evaluateInnovation(const Eigen::VectorXd& q, const Eigen::VectorXd& qp,
                           const Eigen::VectorXd& qpp, const Measurement& measurement);
   /// Transition matrix F at (q, q̇, t) with z̈ = zpp_ (needs deriv_'s kinematics at q; fills G_).
   void linearise(const Eigen::VectorXd& q, const Eigen::VectorXd& qp, double t);
-  /// M̄, Sc and Q̄ at the configuration of kin_ and velocity qp; Q_ must hold Q already.
+  /// M̄, Sc and Q̄ at the configuration and time of kin_ and velocity qp (M(q) there when it
+  /// is not constant); Q_ must hold Q already.
   void reducedDynamics(const Eigen::VectorXd& qp);
+  /// q̇ = R ż + S ḃ (n) at the configuration and time of kin_ (S ḃ only with driving constraints).
+  void matrixRVelocity(ConstVectorRef zp, Eigen::VectorXd& qp);
   /// g from Xn_, Xdn_, nu_ (K_, M̄ current).
   double residual();
 
@@ -136,6 +148,8 @@ protected:
   int riccatiSubsteps_ = 1;
   bool exactCoupling_ = false;
   bool referenceInnovationSign_ = false;
+  bool driven_ = false;        // the model has driving constraints Φ(q) = b(t)
+  bool constantMass_ = true;   // M evaluated once; otherwise M(q) at each configuration
   std::unique_ptr<Kinematics> kin_;             // workspace at the predicted configuration
   std::unique_ptr<KinematicDerivatives> deriv_;  // sensor Jacobians, G_i
   Eigen::PartialPivLU<Eigen::MatrixXd> reducedLu_, newtonLu_;
@@ -143,7 +157,7 @@ protected:
   Eigen::MatrixXd M_, Kf_, Cf_, Rdot_, A_, MR_, MRdot_, Wz_, Mbar_, rhs_ff_, sol_ff_, F_, Qc_,
       Pn_, Pdot_, FP_, hq_, hqp_, hqpp_, hz_, hzp_, hzpp_, Ha_, HaP_, Kt_, K_, KH_, J_;
   Eigen::VectorXd variance_, predicted_, fullInnovation_, nu_, X_, Xd_, Xn_, Xdn_, g_, dX_, w_2f_, qn_, qpn_,
-      qppPrev_, zpp_, c_, Sc_, Q_, Qbar_, w_n_, u_n_, v_n_, w_f_;
+      particular_n_, qppPrev_, zpp_, c_, Sc_, Q_, Qbar_, w_n_, u_n_, v_n_, w_f_;
   Eigen::VectorXi channels_;
   int available_ = 0;
   int lastIterations_ = 0;

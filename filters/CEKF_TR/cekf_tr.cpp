@@ -46,7 +46,7 @@ void CekfTr::refreshNewton(int iteration, int k, double tNext) {
   const int f = model_->dofCount();
   if (iteration == 1 && k > 0) {
     // H at the previous step's (q, q̇, q̈), kept for the rest of the step.
-    evaluateJacobian(state_.q, state_.qp, state_.qpp);
+    evaluateJacobian(state_.q, state_.qp, state_.qpp, state_.t);
     HaPrev_.topRows(k) = Ha_.topRows(k);
   }
   // F at the iterate, z̈ = Ẋ⁺_ż.

@@ -53,7 +53,6 @@ nlohmann::json DekfProjectionsOptions::resolved() const {
 void DekfProjections::initialize(const FilterSetup& setup) {
   refuseGates(setup);
   begin(setup);
-  requireScleronomic("its projections are onto Φ(q) = 0 and Φq q̇ = 0");
   options_ = DekfProjectionsOptions::read(setup.parameters, parametersLocation(),
                                           NoiseParameters::defaultsFor(name(), *model_));
   resolved_ = options_.resolved();
@@ -63,6 +62,7 @@ void DekfProjections::initialize(const FilterSetup& setup) {
   const int p = sensors_->dimension();
   layout_ = fullStateLayout(*model_);
   accelerations_ = makeMatrixR(*model_);
+  residuals_.initialize(*model_);
   update_ = std::make_unique<KalmanUpdate>(2 * n, p);
   P_ = Eigen::MatrixXd::Zero(2 * n, 2 * n);
   P_.diagonal().head(n).setConstant(options_.noise.initVarZ);
@@ -159,7 +159,7 @@ void DekfProjections::project() {
   double residual = std::numeric_limits<double>::infinity();
   int passes = 0;
   for (;;) {
-    model_->constraints(state_.q, phi_);
+    residuals_.position(state_.q, phi_);
     residual = phi_.norm();
     if (residual <= options_.projectionTolerance || passes >= options_.maxProjectionIterations) break;
     model_->constraintJacobian(state_.q, D_);
@@ -180,6 +180,7 @@ void DekfProjections::project() {
   Tv_.setIdentity();
   if (projectionGain(sigmaV_)) {
     y_.noalias() = D_ * state_.qp;
+    residuals_.offsetVelocity(y_);
     state_.qp.noalias() -= gain_ * y_;
     Tv_.noalias() -= gain_ * D_;
   }
@@ -194,12 +195,13 @@ void DekfProjections::project() {
 double DekfProjections::jointConstraints() {
   const int n = model_->coordinateCount();
   const int m = model_->constraintCount();
-  model_->constraints(state_.q, c_.head(m));
+  residuals_.position(state_.q, c_.head(m));
   const double residual = c_.head(m).norm();
   model_->constraintJacobian(state_.q, Dj_.topLeftCorner(m, n));
   model_->constraintVelocityJacobian(state_.q, state_.qp, Dj_.bottomLeftCorner(m, n));
   Dj_.bottomRightCorner(m, n) = Dj_.topLeftCorner(m, n);
   c_.tail(m).noalias() = Dj_.topLeftCorner(m, n) * state_.qp;
+  residuals_.offsetVelocity(c_.tail(m));
   return residual;
 }
 
@@ -245,6 +247,7 @@ void DekfProjections::step(const Measurement& measurement) {
   state_.q += dt_ * state_.qp;
   state_.qp += dt_ * state_.qpp;
   state_.t += dt_;
+  residuals_.setTime(state_.t);
   accelerations_->accelerations(state_.q, state_.qp, state_.t, state_.qpp);
   // 2. Update at X⁻ with the full-coordinate Jacobians.
   updated_ = false;

@@ -45,9 +45,12 @@
 ///   projection ("joint" | "reference"), projection_tolerance (1e-5, on ‖Φ‖₂ in the constraints'
 ///   units), max_projection_iterations (100, ≥ 1), projection_sensor_weight (1e3, ≥ 0),
 ///   reference_jacobian_offset (false), reference_fail_without_readings (false)
-/// Scleronomic constraints only; measurement gates (gate_chi2) are not supported.
+/// Driving constraints Φ(q) = b(t): Φ and Φq q̇ above stand for Φ(q) − b(t) and Φq q̇ − ḃ(t) at the
+/// step's time (ConstraintResiduals; D is unchanged, Φq does not depend on t), and the matrix-R q̈
+/// solves Φq q̈ = b̈ − Φ̇q q̇. Measurement gates (gate_chi2) are not supported.
 #include <memory>
 
+#include "constraint_residuals.hpp"
 #include "kalman_update.hpp"
 #include "mbobs/dynamics.hpp"
 #include "mbobs/filter_base.hpp"
@@ -94,6 +97,7 @@ private:
 
   DekfProjectionsOptions options_;
   std::unique_ptr<AccelerationSolver> accelerations_;
+  ConstraintResiduals residuals_;  // [Φ − b; Φq q̇ − ḃ] at the step's time
   std::unique_ptr<KalmanUpdate> update_;
   bool updated_ = false;
   int lastIterations_ = 0;

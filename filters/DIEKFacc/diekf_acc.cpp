@@ -39,7 +39,6 @@ nlohmann::json DiekfAccOptions::resolved() const {
 void DiekfAcc::initialize(const FilterSetup& setup) {
   refuseGates(setup);
   begin(setup);
-  requireScleronomic("its state problems assume Φ(q) = 0");
   options_ = DiekfAccOptions::read(setup.parameters, parametersLocation(), NoiseParameters::defaultsFor(name(), *model_));
   resolved_ = options_.resolved();
   requireStdPerChannel(setup);
@@ -99,6 +98,7 @@ void DiekfAcc::completeState(const Eigen::VectorXd& x) {
   const auto& ind = model_->independentIndices();
   for (int i = 0; i < f; ++i) state_.q[ind[static_cast<std::size_t>(i)]] = x[i];
   auto& kinematics = derivatives_->kinematics();
+  kinematics.setTime(state_.t);  // Φ(q) = b(t), Φq q̇ = ḃ, Φq q̈ = b̈ − Φ̇q q̇ at the state's time
   if (!kinematics.solvePosition(state_.q).converged) ++health_.nonConvergedIterations;
   kinematics.solveVelocity(x.segment(f, f), state_.qp);
   kinematics.solveAcceleration(state_.qp, x.tail(f), state_.qpp);

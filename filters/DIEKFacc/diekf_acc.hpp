@@ -37,7 +37,9 @@
 ///   acceleration_sensor_std (deg(1) = 0.0174533 rad/s²)   σ of the virtual sensor (> 0)
 ///   max_iterations (100), iteration_tolerance (1e-3, on ‖ΔX‖₂)
 ///   virtual_sensor_without_readings (true)
-/// Scleronomic constraints only; measurement gates are not supported.
+/// Driving constraints Φ(q) = b(t): the three problems of step 3 (and of each iterate) are solved
+/// at the step's time, with b, ḃ and b̈ there (the matrix-R z̈_model too). Measurement gates are
+/// not supported.
 #include <memory>
 #include <vector>
 

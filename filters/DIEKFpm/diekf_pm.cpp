@@ -17,8 +17,6 @@ const FullStateOptions::Keys kKeys{"max_iterations", 2000, "perfect_measurement_
 void DiekfPm::initialize(const FilterSetup& setup) {
   refuseGates(setup);
   begin(setup);
-  requireScleronomic("its constraint measurements are Φ(q) = 0 and Φq q̇ = 0, "
-                     "as in the toolbox's mbeEstimatorDIEKF_pm");
   options_ = FullStateOptions::read(setup.parameters, parametersLocation(), NoiseParameters::defaultsFor(name(), *model_), kKeys);
   resolved_ = options_.resolved(kKeys);
 
@@ -28,6 +26,7 @@ void DiekfPm::initialize(const FilterSetup& setup) {
   const int rows = p + 2 * m;
   layout_ = fullStateLayout(*model_);
   accelerations_ = makeMatrixR(*model_);
+  residuals_.initialize(*model_);
   channels_.assign(static_cast<std::size_t>(p), 0);
   appliedChannels_ = 0;
   plantNoise_.initialize(*model_, options_.noise, options_.dependentNoise, dt_);
@@ -62,6 +61,7 @@ void DiekfPm::step(const Measurement& measurement) {
   Xm_.head(n) = state_.q + dt_ * state_.qp;
   Xm_.tail(n) = state_.qp + dt_ * state_.qpp;
   state_.t += dt_;
+  residuals_.setTime(state_.t);
   // The channels with a finite reading at this step.
   const int k = finiteReadings(measurement, channels_.data(), health_);
   const int rows = k + 2 * m;
@@ -80,13 +80,14 @@ void DiekfPm::step(const Measurement& measurement) {
     state_.q = X_.head(n);
     state_.qp = X_.tail(n);
     accelerations_->accelerations(state_.q, state_.qp, state_.t, state_.qpp);
-    // Constraint rows: [Φq 0; (Φq q̇)_q Φq] and c = [Φ; Φq q̇].
-    model_->constraints(state_.q, c_.head(m));
+    // Constraint rows: [Φq 0; (Φq q̇)_q Φq] and c = [Φ − b; Φq q̇ − ḃ].
+    residuals_.position(state_.q, c_.head(m));
     model_->constraintJacobian(state_.q, H.block(k, 0, m, n));
     H.block(k, n, m, n).setZero();  // may hold a reading row of a step with more channels
     model_->constraintVelocityJacobian(state_.q, state_.qp, H.block(k + m, 0, m, n));
     H.block(k + m, n, m, n) = H.block(k, 0, m, n);
     c_.tail(m).noalias() = H.block(k, 0, m, n) * state_.qp;
+    residuals_.offsetVelocity(c_.tail(m));
     v.tail(2 * m) = -c_;
     cov_.segment(k, 2 * m).setConstant(options_.constraintNoise * std::exp(-options_.constraintNoiseDecay * iteration));
     if (k > 0) {

@@ -11,8 +11,8 @@
 ///     v·I except row and column of DOF i = R(:,i)·Qs_z,i, v = dependent_noise_variance (1 in the
 ///     reference; see below); X⁻ = [q + Δt q̇; q̇ + Δt q̈].
 ///  2. Iterated EKF on the stacked measurement [y; 0] = [h(q, q̇, q̈); c(q, q̇)] + noise, where
-///     c = [Φ(q); Φq q̇] are the constraints, H = [h_q h_q̇; Φq 0; (Φq q̇)_q Φq] and the noise
-///     covariance is diag(Rn, p·e^(−d·k)·I_2m) at iteration k = 1, 2, ... ("perfect
+///     c = [Φ(q) − b(t); Φq q̇ − ḃ(t)] are the constraints, H = [h_q h_q̇; Φq 0; (Φq q̇)_q Φq]
+///     and the noise covariance is diag(Rn, p·e^(−d·k)·I_2m) at iteration k = 1, 2, ... ("perfect
 ///     measurements": a fictitious constraint variance p that decays). Starting from X = X⁻,
 ///     repeat while ‖c(X)‖ > constraint_tolerance and k < max_iterations:
 ///       q̈ ← matrix R at X;  K = P⁻Hᵀ(H P⁻ Hᵀ + cov_k)⁻¹ (Cholesky);
@@ -40,8 +40,9 @@
 /// gyro, seeds 1..5, z 0.0429 against 0.0425 for the toolbox under GNU Octave), and its size is
 /// "dependent_noise_variance".
 ///
-/// Scleronomic constraints only (as the reference): initialize() throws InputError for a model
-/// with driving constraints Φ(q) = b(t).
+/// Driving constraints Φ(q) = b(t) (a car's steering; the reference has none): c carries b and ḃ
+/// at the step's time t⁺ (ConstraintResiduals), H's constraint rows are unchanged (Φq does not
+/// depend on t), and the matrix-R q̈ solves Φq q̈ = b̈ − Φ̇q q̇. With b ≡ 0 it is the reference.
 ///
 /// Parameters (JSON object; unknown keys are rejected):
 ///  - the NoiseParameters keys: init_var_z (P0 of every position coordinate, points included, as
@@ -51,7 +52,7 @@
 ///  - "dependent_noise" ("diagonal" | "tangent", "diagonal") and "dependent_noise_variance"
 ///    (≥ 0, 1): the plant noise on the dependent coordinates (full_state_noise.hpp; "tangent" is
 ///    kept for study only: it diverges, see above).
-///  - "constraint_tolerance" (> 0, 1e-3): on ‖[Φ; Φq q̇]‖₂ (MAX_ERR).
+///  - "constraint_tolerance" (> 0, 1e-3): on ‖c‖₂ (MAX_ERR).
 ///  - "max_iterations" (≥ 1, 2000): MAX_IEKF_ITERS; a step that stops there with ‖c‖ above the
 ///    tolerance counts one FilterHealth::nonConvergedIterations.
 ///  - "perfect_measurement_variance" (> 0, 1e-3): p (PM_VAR).
@@ -61,6 +62,7 @@
 
 #include "kalman_update.hpp"
 #include "mbobs/dynamics.hpp"
+#include "constraint_residuals.hpp"
 #include "full_state_noise.hpp"
 #include "full_state_options.hpp"
 #include "mbobs/filter_base.hpp"
@@ -80,6 +82,7 @@ public:
 private:
   FullStateOptions options_;  // constraint_tolerance, max_iterations, perfect_measurement_*
   FullStateNoise plantNoise_;
+  ConstraintResiduals residuals_;  // c = [Φ − b; Φq q̇ − ḃ] at the step's time
   std::unique_ptr<AccelerationSolver> accelerations_;
   std::vector<int> channels_;       // available channels of this step, in order
   int appliedChannels_ = 0;

@@ -15,8 +15,6 @@ const FullStateOptions::Keys kKeys{"max_constraint_iterations", 5, "constraint_n
 
 void Sckf::initialize(const FilterSetup& setup) {
   begin(setup);
-  requireScleronomic("its constraint measurements are Φ(q) = 0 and Φq q̇ = 0, "
-                     "as in the toolbox's mbeEstimatorSCKF");
   options_ = FullStateOptions::read(setup.parameters, parametersLocation(), NoiseParameters::defaultsFor(name(), *model_), kKeys);
   resolved_ = options_.resolved(kKeys);
 
@@ -25,6 +23,7 @@ void Sckf::initialize(const FilterSetup& setup) {
   const int p = sensors_->dimension();
   layout_ = fullStateLayout(*model_);
   accelerations_ = makeMatrixR(*model_);
+  residuals_.initialize(*model_);
   update_ = std::make_unique<KalmanUpdate>(2 * n, p);
   update_->setGates(setup.gateChi2);
   plantNoise_.initialize(*model_, options_.noise, options_.dependentNoise, dt_);
@@ -48,11 +47,12 @@ void Sckf::initialize(const FilterSetup& setup) {
 void Sckf::evaluateConstraints() {
   const int n = model_->coordinateCount();
   const int m = model_->constraintCount();
-  model_->constraints(state_.q, r_.head(m));
+  residuals_.position(state_.q, r_.head(m));
   model_->constraintJacobian(state_.q, D_.topLeftCorner(m, n));
   model_->constraintVelocityJacobian(state_.q, state_.qp, D_.bottomLeftCorner(m, n));
   D_.bottomRightCorner(m, n) = D_.topLeftCorner(m, n);
   r_.tail(m).noalias() = D_.topLeftCorner(m, n) * state_.qp;
+  residuals_.offsetVelocity(r_.tail(m));
 }
 
 void Sckf::step(const Measurement& measurement) {
@@ -63,6 +63,7 @@ void Sckf::step(const Measurement& measurement) {
   state_.q += dt_ * state_.qp;
   state_.qp += dt_ * state_.qpp;
   state_.t += dt_;
+  residuals_.setTime(state_.t);
   // 3. Readings, linearised at (q⁻, q̇⁻, q̈_prev).
   appliedLastStep_ = false;
   if (measurement.any()) {

@@ -11,7 +11,7 @@
 ///     below), F = [I ΔtI; 0 I]; forward-Euler prediction X⁻ = [q + Δt q̇; q̇ + Δt q̈].
 ///  3. If readings are available: the discrete update with H = [h_q h_q̇] at (q⁻, q̇⁻, q̈ of the
 ///     previous step) on the available channels (KalmanUpdate), Rn = diag((κσ)²).
-///  4. The constraints r = [Φ(q); Φq q̇] as measurements of 0 with D = [Φq 0; (Φq q̇)_q Φq] and a
+///  4. The constraints r = [Φ(q) − b(t); Φq q̇ − ḃ(t)] as measurements of 0 with D = [Φq 0; (Φq q̇)_q Φq] and a
 ///     fictitious noise ξ = α·D P Dᵀ that decays by e^(−β) per iteration: while ‖r‖ >
 ///     constraint_tolerance and fewer than max_constraint_iterations:
 ///       K = P Dᵀ (D P Dᵀ + ξ)⁻¹ (Cholesky), X ← X − K r, P ← (I − K D) P, ξ ← e^(−β) ξ,
@@ -42,8 +42,9 @@
 /// "dependent_noise_variance": 0.3 all 20 seeds keep track (z 0.039, ż 0.053, z̈ 0.46): the
 /// documented working set. DIEKFpm (same noise, iterated joint update) does not show the flip.
 ///
-/// Scleronomic constraints only (as the reference): initialize() throws InputError for a model
-/// with driving constraints Φ(q) = b(t).
+/// Driving constraints Φ(q) = b(t) (a car's steering; the reference has none): r carries b and ḃ
+/// at the step's time t⁺ (ConstraintResiduals), D is unchanged (Φq does not depend on t), and
+/// the matrix-R q̈ solves Φq q̈ = b̈ − Φ̇q q̇. With b ≡ 0 the filter is the reference's.
 ///
 /// Parameters (JSON object; unknown keys are rejected):
 ///  - the NoiseParameters keys: init_var_z (P0 of every position coordinate, points included, as
@@ -54,7 +55,7 @@
 ///  - "dependent_noise" ("diagonal" | "tangent", "diagonal") and "dependent_noise_variance"
 ///    (≥ 0, 1): the plant noise on the dependent coordinates (full_state_noise.hpp; "tangent" is
 ///    kept for study only: it diverges, see above).
-///  - "constraint_tolerance" (> 0, 1e-3): on ‖[Φ; Φq q̇]‖₂ (MAX_ERR).
+///  - "constraint_tolerance" (> 0, 1e-3): on ‖r‖₂ (MAX_ERR).
 ///  - "max_constraint_iterations" (≥ 1, 5): MAX_ITERS; a step that ends with ‖r‖ above the
 ///    tolerance counts one FilterHealth::nonConvergedIterations (the reference warns).
 ///  - "constraint_noise_ratio" (> 0, 0.1): α of ξ = α·D P Dᵀ.
@@ -63,6 +64,7 @@
 
 #include "kalman_update.hpp"
 #include "mbobs/dynamics.hpp"
+#include "constraint_residuals.hpp"
 #include "full_state_noise.hpp"
 #include "full_state_options.hpp"
 #include "mbobs/filter_base.hpp"
@@ -90,6 +92,7 @@ private:
   FullStateOptions options_;  // constraint_tolerance, max_constraint_iterations, constraint_noise_*
   bool appliedLastStep_ = false;  // whether the last step applied any reading
   FullStateNoise plantNoise_;
+  ConstraintResiduals residuals_;  // [Φ − b; Φq q̇ − ḃ] at the step's time
   std::unique_ptr<AccelerationSolver> accelerations_;
   std::unique_ptr<KalmanUpdate> update_;
   Eigen::MatrixXd H_, hqpp_, D_, DP_, S_, xi_, Kt_, scratch_;

@@ -51,6 +51,7 @@
 #include "error_ekf_family.hpp"
 #endif
 
+#include "support/bead_on_rotating_rod.hpp"
 #include "support/malloc_counter.hpp"
 
 namespace {
@@ -140,6 +141,40 @@ TEST_CASE("no filter step allocates memory", "[filters][allocation]") {
     }
   }
 }
+
+#ifdef HAVE_MBOBS_SENSOR_ENCODER
+TEST_CASE("no filter step allocates memory on a model with driving constraints", "[filters][allocation][driving]") {
+  if (!MBOBS_COUNT_ALLOCATIONS) {
+    WARN("allocation counting is disabled under AddressSanitizer");
+    return;
+  }
+  // The bead on a rotating rod, b(t) = ωt in the rod's row: encoders on x (every step) and y (every
+  // 3rd step), the truth starting 0.1 m further out.
+  const mbobs_test::BeadOnRotatingRod truth(2.0, 0.5), model(2.0, 0.6);
+  mbobs::SensorSet truthSensors, sensors;
+  for (const auto* on : {&truth, &model}) {
+    auto& set = on == &truth ? truthSensors : sensors;
+    set.add(testing::makeSensor({"encoder", {{"attach", "x"}, {"sigma", 0.01}}}, *on));
+    set.add(testing::makeSensor({"encoder", {{"attach", "y"}, {"sigma", 0.01}, {"period_s", 0.015}}}, *on));
+  }
+  const auto groundTruth = mbobs::simulateGroundTruth(truth, model, 0.5, 5e-3);
+  const auto readings = mbobs::synthesizeMeasurements(truthSensors, groundTruth, 3);
+  const nlohmann::json noise{{"init_var_z", 0.01}, {"init_var_zp", 0.01}, {"transition_noise_zpp", 1.0}};
+  const auto setup = mbobs::makeFilterSetup(model, sensors, Eigen::VectorXd::Ones(2), 5e-3, noise);
+  for (const auto& candidate : candidates()) {
+    INFO(candidate.name);
+    auto filter = candidate.make();
+    try {
+      filter->initialize(setup);
+    } catch (const mbobs::InputError& refusal) {
+      WARN(candidate.name << " refuses the driven model: " << refusal.what());
+      continue;
+    }
+    for (std::size_t i = 0; i < 10; ++i) filter->step(readings[i]);  // warm-up
+    CHECK(allocationsOverSteps(*filter, readings, 10, 60) == 0);
+  }
+}
+#endif
 
 #ifdef HAVE_MBOBS_FILTER_ERROREKF
 TEST_CASE("errorEKF's sequential updates, gates, excluded DOFs and every correction allocate nothing",
