@@ -58,6 +58,10 @@ add_test(NAME "repository: no file refers to a document outside it"
 add_test(NAME "repository: every shipped config is valid under mbobs schema"
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repository/schema_test.py
           ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+# docs/filters.md documents every parameter the filter plugins declare, and no other.
+add_test(NAME "repository: docs/filters.md documents every declared filter parameter"
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/repository/filter_docs_test.py
+          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 
 # The recipes of docs/cluster.md (GNU parallel, a Slurm job array on a one-node Slurm the test
 # starts), run as written; about 30 s. Needs root, parallel, slurm-wlm, munge and jq (scripts/test
