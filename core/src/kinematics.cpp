@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "least_squares.hpp"
 #include "lu_factorization.hpp"
 #include "sparse_evaluation.hpp"
 #include "sparse_lu.hpp"
@@ -22,6 +23,9 @@ inline double residualNorm(const Model& model, ConstVectorRef q, const Eigen::Ve
 struct Kinematics::Factorization {
   explicit Factorization(Eigen::Index m) : lu(m) {}
   detail::LuFactorization lu;  // the dense path
+  // The dense path of a model with redundant constraints (null otherwise): Φd is m×(n−f) of
+  // full column rank, its solves least squares, exact on the consistent right-hand sides.
+  std::unique_ptr<detail::LeastSquaresFactorization> redundant;
 
   // The sparse path (all null / empty on the dense path): Φq on the model's pattern, and for
   // each of its entries the slot of Φd it fills or the column of Φi it belongs to.
@@ -37,10 +41,15 @@ Kinematics::Kinematics(const Model& model, PositionSolverOptions options)
   const int n = model.coordinateCount();
   const int m = model.constraintCount();
   const int f = model.dofCount();
-  if (m != n - f)
+  if (m < n - f)
     throw InputError("model '" + model.name() + "': " + std::to_string(m) +
                      " constraints for " + std::to_string(n) + " coordinates and " +
-                     std::to_string(f) + " DOFs; expected m = n − f");
+                     std::to_string(f) + " DOFs; expected m ≥ n − f (m − (n − f) of them redundant)");
+  const bool redundant = m > n - f;
+  if (redundant && options_.linearSolver == LinearSolverChoice::sparse)
+    throw InputError("model '" + model.name() + "': " + std::to_string(m - (n - f)) +
+                     " redundant constraint(s): the kinematics solve them on the dense path only, "
+                     "expected linear_solver \"dense\" or \"auto\", got \"sparse\"");
   q_ = Eigen::VectorXd::Zero(n);
   phi_.resize(m);
   phiq_.resize(m, n);
@@ -53,7 +62,7 @@ Kinematics::Kinematics(const Model& model, PositionSolverOptions options)
   b_ = Eigen::VectorXd::Zero(m);
   bDot_ = Eigen::VectorXd::Zero(m);
   bDdot_ = Eigen::VectorXd::Zero(m);
-  if (mbobs::usesSparsePath(model, options_.linearSolver)) {
+  if (!redundant && mbobs::usesSparsePath(model, options_.linearSolver)) {
     lu_ = std::make_unique<Factorization>(0);
     auto& sp = *lu_;
     sp.evaluation = std::make_unique<detail::SparseEvaluation>(model);
@@ -89,6 +98,9 @@ Kinematics::Kinematics(const Model& model, PositionSolverOptions options)
       factorize();
     } catch (const NumericalError&) {
     }
+  } else if (redundant) {
+    lu_ = std::make_unique<Factorization>(0);
+    lu_->redundant = std::make_unique<detail::LeastSquaresFactorization>(m, n - f);
   } else {
     lu_ = std::make_unique<Factorization>(m);
   }
@@ -126,6 +138,10 @@ void Kinematics::solveDependentColumns(double* block, Eigen::Index count) {
     for (Eigen::Index j = 0; j < count; ++j) lu_->dependent->solve(block + j * m);
     return;
   }
+  if (lu_->redundant) {  // the n − f unknowns of each column in its first entries
+    for (Eigen::Index j = 0; j < count; ++j) lu_->redundant->solve(block + j * m, block + j * m);
+    return;
+  }
   lu_->lu.solveColumnsInPlace(block, m, count);
 }
 
@@ -133,6 +149,8 @@ void Kinematics::solveDependent(ConstVectorRef rhs, Eigen::VectorXd& out) {
   if (lu_->dependent) {
     out = rhs;
     lu_->dependent->solve(out.data());
+  } else if (lu_->redundant) {
+    lu_->redundant->solve(rhs.data(), out.data());
   } else {
     lu_->lu.solve(rhs, out);
   }
@@ -174,7 +192,9 @@ void Kinematics::factorize() {
   const auto& dep = model_.dependentIndices();
   const auto& ind = model_.independentIndices();
   gatherColumns(phiq_, ind, phiIndependent_);
-  if (!lu_->lu.factorizeColumns(phiq_.data(), phiq_.rows(), dep, 1e-14))
+  const bool factorized = lu_->redundant ? lu_->redundant->factorizeColumns(phiq_.data(), phiq_.rows(), dep, 1e-12)
+                                         : lu_->lu.factorizeColumns(phiq_.data(), phiq_.rows(), dep, 1e-14);
+  if (!factorized)
     throw NumericalError("model '" + model_.name() +
                          "': the dependent block of the constraint Jacobian is singular "
                          "(a singular configuration or a NaN state)");
@@ -301,6 +321,11 @@ void Kinematics::applySTranspose(ConstVectorRef w, VectorRef out) {
   gather(w, model_.dependentIndices(), rhs_);
   if (lu_->dependent) {
     lu_->dependent->solveTransposed(rhs_.data());
+    out = rhs_;
+    return;
+  }
+  if (lu_->redundant) {
+    lu_->redundant->solveTransposed(rhs_.data(), rhs_.data());
     out = rhs_;
     return;
   }

@@ -11,6 +11,12 @@ public:
       : model_(model), options_(options) {
     const int n = model.coordinateCount();
     const int m = model.constraintCount();
+    // Redundant rows make [M Φqᵀ; Φq 0] singular (the multipliers are not unique), and partial
+    // pivoting would not notice: refused rather than solved into noise.
+    if (m > n - model.dofCount())
+      throw InputError("model '" + model.name() + "': " + std::to_string(m - (n - model.dofCount())) +
+                       " redundant constraint(s) make the Lagrange multipliers' system singular; expected a "
+                       "formulation that tolerates them: ali3p or matrixr");
     M_.resize(n, n);
     if (model.hasConstantMassMatrix()) model.massMatrix(Eigen::VectorXd::Zero(n), M_);
     phiq_.resize(m, n);

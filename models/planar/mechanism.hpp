@@ -110,6 +110,9 @@ struct Mechanism {
   std::vector<CoordinateSpring> coordinateSprings;
   std::vector<Torque> torques;
   std::vector<Driver> drivers;
+  /// Declared redundant constraint rows: rows of Φq beyond its rank (a double parallelogram's
+  /// third rod); checked against the rank at the initial guess.
+  int redundantConstraints = 0;
   int barLengthBody = 0;  ///< the body the bar_length model error scales
   int massBody = 0;       ///< the body the mass model error scales
 

@@ -103,6 +103,10 @@ public:
     m_.name = root_.string("name", std::filesystem::path(file_).stem().string());
     m_.tuning = root_.string("tuning", m_.name);
     m_.gravity = root_.number("gravity_m_s2", m_.gravity);
+    m_.redundantConstraints = root_.integer("redundant_constraints", 0);
+    if (m_.redundantConstraints < 0)
+      throw InputError(root_.locationOf("redundant_constraints") + ": expected a count of redundant constraints (0 or more), got " +
+                       std::to_string(m_.redundantConstraints));
     readPoints();
     readBodies();
     forEachObject(root_, "sliders", [&](JsonReader& r, int) { readSlider(r, false); });

@@ -19,6 +19,7 @@ nlohmann::json Mechanism::toJson() const {
     return c >= 0 && coordinates[static_cast<std::size_t>(c)].kind != Coordinate::Kind::distance;
   };
   nlohmann::json j = {{"name", name}, {"tuning", tuning}, {"gravity_m_s2", gravity}};
+  if (redundantConstraints > 0) j["redundant_constraints"] = redundantConstraints;
   for (const auto& p : points) {
     nlohmann::json e = {{"name", p.name}, {p.fixed ? "fixed_m" : "guess_m", pair(p.position)}};
     if (!p.fixed) e["initial_velocity_m_s"] = pair(p.velocity);

@@ -1,5 +1,6 @@
 // The checks a mechanism must pass once assembled: the independent coordinates match its
-// mobility, no constraint is redundant, the position problem converges from the guess, and
+// mobility, as many constraints are redundant as the file declares, the position problem
+// converges from the guess, and
 // the mass matrix is positive definite on the constraint manifold (RᵀMR).
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -35,10 +36,12 @@ void checkMobility(const PlanarModel& model, const Mechanism& m, const Eigen::Ve
                      (f == 1 ? "" : "s") + " (" + independentNames(m) + ") but the mobility is " +
                      std::to_string(mobility) + " (" + std::to_string(n) + " coordinates, rank of Phi_q " +
                      std::to_string(rank) + " at the initial guess)");
-  if (rank < rows)
-    throw InputError(prefix(m) + ": " + std::to_string(rows - rank) +
+  if (rows - rank != m.redundantConstraints)
+    throw InputError(prefix(m) + ": /redundant_constraints: " + std::to_string(rows - rank) +
                      " redundant constraint(s) at the initial guess (rank of Phi_q " + std::to_string(rank) +
-                     " < " + std::to_string(rows) + " constraints); remove the joints that repeat others");
+                     ", " + std::to_string(rows) + " constraints), " + std::to_string(m.redundantConstraints) +
+                     " declared; remove the joints that repeat others, or declare them (\"redundant_constraints\": " +
+                     std::to_string(rows - rank) + ") if they are meant");
 }
 
 Eigen::VectorXd solveInitialPosition(const PlanarModel& model, const Mechanism& m, const PlanarAssembly& a,

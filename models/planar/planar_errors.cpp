@@ -26,6 +26,11 @@ std::unique_ptr<Model> PlanarModel::withErrors(const ModelErrors& errors) const 
       throw InputError("model '" + name() + "' (" + m.file + ") has no damping, so the model error '" +
                        ModelErrors::name(kind) + "' cannot be applied to it; add a spring or coordinate spring "
                        "(damping 0) to the mechanism file for it to act on");
+  if (errors.has(Kind::barLength) && m.redundantConstraints > 0)
+    throw InputError("model '" + name() + "' (" + m.file + ") has redundant constraints, which one body's "
+                     "length error would make contradict each other (the mechanism would lock), so the model "
+                     "error 'bar_length' cannot be applied to it; expected gravity, initial_position, "
+                     "initial_velocity, damping_removed, damping_added, mass or constant_torque");
   const double s = errors.scale;
   if (errors.has(Kind::gravity)) m.gravity += 1.0 * s;
   const Eigen::VectorXd q0 = m.initialGuess(), v0 = m.initialVelocities();

@@ -226,6 +226,10 @@ TEST_CASE("planar: every model error applies to every mechanism file, on the ele
         CHECK_THROWS_WITH(model->withErrors(errors), Contains("has no damping"));
         continue;
       }
+      if (m.redundantConstraints > 0 && errors.has(Kind::barLength)) {
+        CHECK_THROWS_WITH(model->withErrors(errors), Contains("has redundant constraints"));
+        continue;
+      }
       const auto changed = model->withErrors(errors);  // assembled and checked again
       const json after = changed->parameters();
       if (errors.has(Kind::dampingAdded))

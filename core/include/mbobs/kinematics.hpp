@@ -6,7 +6,12 @@
 /// A Kinematics object is the mutable workspace of one model: create it once per run; no
 /// member allocates after construction. setConfiguration(q) evaluates Φq and factorizes its
 /// dependent block Φd (m×m, LU with partial pivoting); every later call until the next
-/// setConfiguration uses that factorization. For a model with driving constraints
+/// setConfiguration uses that factorization. A model with redundant constraints (m > n − f,
+/// Φq of rank n − f) has a rectangular Φd (m×(n−f), full column rank where the independent
+/// coordinates are well chosen): it is factorized by Householder QR with column pivoting and
+/// every solve is least squares (core/src/least_squares.hpp), exact for the velocity and
+/// acceleration problems, Gauss–Newton for the position problem; S is then Φd⁺ and Sᵀ gives
+/// the minimum-norm solution. That path is dense only. For a model with driving constraints
 /// Φ(q) = b(t), setTime(t) selects the instant the position, velocity and acceleration
 /// problems refer to (t = 0 until set).
 #include <memory>

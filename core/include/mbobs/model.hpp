@@ -1,6 +1,8 @@
 #pragma once
 /// The abstract multibody model: natural (dependent) coordinates q of size n, m holonomic,
-/// scleronomic constraints Φ(q) = 0, and f = n − m independent coordinates z ⊂ q.
+/// scleronomic constraints Φ(q) = 0, and f = n − m independent coordinates z ⊂ q. A model
+/// with redundant constraints (a double parallelogram's third rod) has m > n − f: Φq is then of
+/// rank n − f < m, and the kinematics solve it by least squares (kinematics.hpp).
 ///
 /// A Model is immutable once built: every evaluation is const and writes into caller-owned
 /// storage sized (n), (m), (m×n) or (n×n), so estimators can keep per-run workspaces and

@@ -1,0 +1,43 @@
+#include "least_squares.hpp"
+
+namespace mbobs::detail {
+
+LeastSquaresFactorization::LeastSquaresFactorization(Eigen::Index rows, Eigen::Index cols)
+    : matrix_(rows, cols), qr_(rows, cols), work_(rows), workspace_(1) {}
+
+bool LeastSquaresFactorization::factorizeColumns(const double* source, Eigen::Index leadingDimension,
+                                                 const std::vector<int>& columns, double relativeTolerance) {
+  const Eigen::Index m = matrix_.rows();
+  for (std::size_t j = 0; j < columns.size(); ++j) {
+    const double* column = source + static_cast<Eigen::Index>(columns[j]) * leadingDimension;
+    for (Eigen::Index r = 0; r < m; ++r) matrix_(r, static_cast<Eigen::Index>(j)) = column[r];
+  }
+  if (!matrix_.allFinite()) return false;
+  qr_.setThreshold(relativeTolerance);
+  qr_.compute(matrix_);
+  return qr_.rank() == matrix_.cols();
+}
+
+void LeastSquaresFactorization::solve(const double* b, double* x) {
+  const Eigen::Index m = matrix_.rows(), c = matrix_.cols();
+  for (Eigen::Index r = 0; r < m; ++r) work_[r] = b[r];
+  // Qᵀ b, then R y = (Qᵀ b)(0:c), x = P y.
+  qr_.householderQ().setLength(c).transpose().applyThisOnTheLeft(work_, workspace_);
+  qr_.matrixQR().topLeftCorner(c, c).triangularView<Eigen::Upper>().solveInPlace(work_.head(c));
+  const auto& permutation = qr_.colsPermutation().indices();
+  for (Eigen::Index k = 0; k < c; ++k) x[permutation[k]] = work_[k];
+}
+
+void LeastSquaresFactorization::solveTransposed(const double* w, double* y) {
+  const Eigen::Index m = matrix_.rows(), c = matrix_.cols();
+  // Aᵀ = P Rᵀ Qᵀ: u = Qᵀ y solves Rᵀ u(0:c) = Pᵀ w, and u(c:m) = 0 gives the y of least norm
+  // (the one in A's range).
+  const auto& permutation = qr_.colsPermutation().indices();
+  for (Eigen::Index k = 0; k < c; ++k) work_[k] = w[permutation[k]];
+  work_.tail(m - c).setZero();
+  qr_.matrixQR().topLeftCorner(c, c).triangularView<Eigen::Upper>().transpose().solveInPlace(work_.head(c));
+  qr_.householderQ().setLength(c).applyThisOnTheLeft(work_, workspace_);
+  for (Eigen::Index r = 0; r < m; ++r) y[r] = work_[r];
+}
+
+}  // namespace mbobs::detail
