@@ -6,3 +6,7 @@ foreach(plugin mbobs_vehicle mbobs_errorEKF mbobs_errorEKF_FE mbobs_gps mbobs_im
   add_dependencies(${MBOBS_TEST_TARGET} ${plugin})
 endforeach()
 target_compile_definitions(${MBOBS_TEST_TARGET} PRIVATE MBOBS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The filters with their own constraint problems on the steered car (driving_filters_test.cpp).
+foreach(plugin mbobs_CEKF mbobs_SCKF mbobs_DIEKFpm mbobs_DEKFprojections)
+  add_dependencies(${MBOBS_TEST_TARGET} ${plugin})
+endforeach()
