@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mbobs/error.hpp"
+#include "mbobs/independent_constraints.hpp"
 #include "dekf_projections_parameters.hpp"
 #include "mbobs/json_reader.hpp"
 #include "choice.hpp"
@@ -54,6 +55,8 @@ void DekfProjections::initialize(const FilterSetup& setup) {
   refuseGates(setup);
   begin(setup);
   requireScleronomic("its projections are onto Φ(q) = 0 and Φq q̇ = 0");
+  // Redundant rows would make D P Dᵀ singular: the constraints through independent rows.
+  model_ = &independentConstraintsOf(*model_, state_.q, independentRows_);
   options_ = DekfProjectionsOptions::read(setup.parameters, parametersLocation(),
                                           NoiseParameters::defaultsFor(name(), *model_));
   resolved_ = options_.resolved();

@@ -93,6 +93,7 @@ private:
   bool projectionGain(const Eigen::MatrixXd& S);
 
   DekfProjectionsOptions options_;
+  std::unique_ptr<Model> independentRows_;  ///< the model without its redundant rows, if it has any
   std::unique_ptr<AccelerationSolver> accelerations_;
   std::unique_ptr<KalmanUpdate> update_;
   bool updated_ = false;

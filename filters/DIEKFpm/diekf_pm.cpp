@@ -7,6 +7,7 @@
 
 #include "diekf_pm_parameters.hpp"
 #include "full_state_options.hpp"
+#include "mbobs/independent_constraints.hpp"
 
 namespace mbobs::filters {
 namespace {
@@ -19,6 +20,8 @@ void DiekfPm::initialize(const FilterSetup& setup) {
   begin(setup);
   requireScleronomic("its constraint measurements are Φ(q) = 0 and Φq q̇ = 0, "
                      "as in the toolbox's mbeEstimatorDIEKF_pm");
+  // Redundant rows would make D P Dᵀ singular: the constraints through independent rows.
+  model_ = &independentConstraintsOf(*model_, state_.q, independentRows_);
   options_ = FullStateOptions::read(setup.parameters, parametersLocation(), NoiseParameters::defaultsFor(name(), *model_), kKeys);
   resolved_ = options_.resolved(kKeys);
 

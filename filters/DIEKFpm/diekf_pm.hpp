@@ -80,6 +80,7 @@ public:
 private:
   FullStateOptions options_;  // constraint_tolerance, max_iterations, perfect_measurement_*
   FullStateNoise plantNoise_;
+  std::unique_ptr<Model> independentRows_;  ///< the model without its redundant rows, if it has any
   std::unique_ptr<AccelerationSolver> accelerations_;
   std::vector<int> channels_;       // available channels of this step, in order
   int appliedChannels_ = 0;

@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 
 #include "full_state_options.hpp"
+#include "mbobs/independent_constraints.hpp"
 #include "sckf_parameters.hpp"
 
 namespace mbobs::filters {
@@ -17,6 +18,8 @@ void Sckf::initialize(const FilterSetup& setup) {
   begin(setup);
   requireScleronomic("its constraint measurements are Φ(q) = 0 and Φq q̇ = 0, "
                      "as in the toolbox's mbeEstimatorSCKF");
+  // Redundant rows would make D P Dᵀ singular: the constraints through independent rows.
+  model_ = &independentConstraintsOf(*model_, state_.q, independentRows_);
   options_ = FullStateOptions::read(setup.parameters, parametersLocation(), NoiseParameters::defaultsFor(name(), *model_), kKeys);
   resolved_ = options_.resolved(kKeys);
 

@@ -90,6 +90,7 @@ private:
   FullStateOptions options_;  // constraint_tolerance, max_constraint_iterations, constraint_noise_*
   bool appliedLastStep_ = false;  // whether the last step applied any reading
   FullStateNoise plantNoise_;
+  std::unique_ptr<Model> independentRows_;  ///< the model without its redundant rows, if it has any
   std::unique_ptr<AccelerationSolver> accelerations_;
   std::unique_ptr<KalmanUpdate> update_;
   Eigen::MatrixXd H_, hqpp_, D_, DP_, S_, xi_, Kt_, scratch_;

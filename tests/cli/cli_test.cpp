@@ -510,6 +510,30 @@ TEST_CASE("the comparison studies on fourbar.json and fivebar.json give the ship
   }
 }
 
+TEST_CASE("configs/rodarray1dof.json: every filter tracks the double parallelogram on the rod encoder", "[cli][planar]") {
+  Sandbox box;
+  auto experiment = nlohmann::json::parse(readFile(sourceDir() + "/configs/rodarray1dof.json"));
+  experiment["model"]["parameters"]["mechanism"] = sourceDir() + "/configs/mechanisms/rodarray1dof.json";
+  experiment["duration"] = 4;
+  experiment["repetitions"] = 1;
+  experiment["sensor_sets"].erase(1);  // the toolbox's x1 encoder: see the experiment's note
+  for (auto& f : experiment["filters"]) f.erase("sensor_sets");
+  std::ofstream(box.work / "rod.json") << experiment.dump();
+  const auto r = box.run("run rod.json --out rod");
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  const auto results = nlohmann::json::parse(readFile(box.work / "rod" / "results.json"));
+  REQUIRE(results["runs"].size() == experiment["filters"].size());
+  for (const auto& run : results["runs"]) {
+    INFO(run["filter"].get<std::string>());
+    CHECK(run["status"] == "ok");
+    CHECK(run["rmse"]["position"].get<double>() < 0.1 * run["uncorrected_rmse"]["position"].get<double>());
+    // DEKFprojections sees the model through independent rows: its D P Dᵀ stays positive
+    // definite (with the redundant row its Cholesky failed in 332 steps of 400).
+    if (run["filter"] == "DEKFprojections") CHECK(run["health"]["not_positive_definite"] == 0);
+  }
+}
+
 TEST_CASE("an output path that is a device, a FIFO or a symbolic link is never replaced", "[cli]") {
   Sandbox box;
   REQUIRE(::mkfifo((box.work / "fifo").c_str(), 0644) == 0);

@@ -16,6 +16,7 @@
 #include <Eigen/SVD>
 
 #include "mbobs/dynamics.hpp"
+#include "mbobs/independent_constraints.hpp"
 #include "mbobs/json_text.hpp"
 #include "mbobs/kinematics.hpp"
 #include "mbobs/simulation.hpp"
@@ -166,6 +167,48 @@ TEST_CASE("rodarray1dof: what does not take redundant constraints refuses them",
   j = nlohmann::json::parse(mbobs::readStrictJsonFile(mbobs_test::mechanismFile("fourbar.json")).dump());
   j["redundant_constraints"] = 1;
   CHECK_THAT(refusal(j), Contains("0 redundant constraint(s) at the initial guess (rank of Phi_q 4, 4 constraints), 1 declared"));
+}
+
+TEST_CASE("rodarray1dof: the view through independent constraint rows", "[rodarray]") {
+  const auto model = build(file());
+  const VectorXd q = exactPosition(0.7);
+  const auto view = mbobs::withoutRedundantConstraints(model, q);
+  REQUIRE(view);
+  REQUIRE(view->constraintCount() == 6);
+  CHECK(view->coordinateCount() == 7);
+  CHECK(view->independentIndices() == model.independentIndices());
+  MatrixXd full(7, 7), kept(6, 7), fullDot(7, 7), keptDot(6, 7);
+  VectorXd phi(7), phiKept(6);
+  const VectorXd v = VectorXd::LinSpaced(7, 0.3, -0.2);
+  const VectorXd off = q + VectorXd::Constant(7, 1e-3);  // rows compared off the manifold too
+  model.constraintJacobian(off, full);
+  view->constraintJacobian(off, kept);
+  model.constraintJacobianDot(off, v, fullDot);
+  view->constraintJacobianDot(off, v, keptDot);
+  model.constraints(off, phi);
+  view->constraints(off, phiKept);
+  CHECK(rank(kept) == 6);
+  // Every kept row is one of the model's rows, in the model's order.
+  Eigen::Index next = 0;
+  for (Eigen::Index r = 0; r < 6; ++r) {
+    while (next < 7 && !(full.row(next) == kept.row(r))) ++next;
+    REQUIRE(next < 7);
+    CHECK(phi[next] == phiKept[r]);
+    CHECK(fullDot.row(next) == keptDot.row(r));
+    ++next;
+  }
+  // The same manifold: the kinematics on the view give the model's R.
+  mbobs::Kinematics onModel(model), onView(*view);
+  onModel.setConfiguration(q);
+  onView.setConfiguration(q);
+  CHECK((onModel.R() - onView.R()).lpNorm<Eigen::Infinity>() <= 1e-15);
+  // No view for a model without redundant constraints; a flat configuration is refused.
+  const auto fourbar = PlanarModel(mbobs::models::planar::readMechanismFile(mbobs_test::mechanismFile("fourbar.json")));
+  CHECK_FALSE(mbobs::withoutRedundantConstraints(fourbar, fourbar.initialPositionGuess()));
+  std::unique_ptr<mbobs::Model> kept2;
+  CHECK(&mbobs::independentConstraintsOf(fourbar, fourbar.initialPositionGuess(), kept2) == &fourbar);
+  CHECK_THROWS_WITH(mbobs::withoutRedundantConstraints(model, exactPosition(0.0)),
+                    Contains("the constraint Jacobian has rank 5 at the configuration given, expected 6"));
 }
 
 // Zero crossings of θ − θ₀ going up, linearly interpolated (s).
