@@ -35,8 +35,7 @@ public:
 private:
   Eigen::MatrixXd matrix_;
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_;
-  Eigen::VectorXd work_;       // rows
-  Eigen::VectorXd workspace_;  // one entry: Householder reflections applied to one column
+  Eigen::VectorXd work_;  // rows
 };
 
 }  // namespace mbobs::detail

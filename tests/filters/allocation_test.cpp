@@ -122,19 +122,27 @@ TEST_CASE("no filter step allocates memory", "[filters][allocation]") {
     WARN("allocation counting is disabled under AddressSanitizer");
     return;
   }
-  for (const std::string model : {"fourbar", "fivebar"}) {
+  // rodarray1dof: redundant constraints, the kinematics' least-squares path and the filters
+  // that see it through independent rows.
+  for (const std::string model : {"fourbar", "fivebar", "rodarray1dof"}) {
     // Readings at every step on one sensor, every 3rd on the other: steps with all, some and
     // no channels available.
     std::vector<testing::SensorRequest> sensors;
     if (model == "fourbar")
       sensors = {{"gyroscope", {{"attach", "coupler"}}}, {"encoder", {{"attach", "crank"}, {"period_s", 0.015}}}};
-    else
+    else if (model == "fivebar")
       sensors = {{"encoder", {{"attach", "crank1"}}}, {"encoder", {{"attach", "crank2"}, {"period_s", 0.015}}}};
+    else
+      sensors = {{"encoder", {{"attach", "rod1"}}}, {"encoder", {{"attach", "x1"}, {"period_s", 0.015}}}};
     testing::Protocol protocol(model, sensors, 3, 0.5);
     for (const auto& candidate : candidates()) {
       INFO(model << " " << candidate.name);
       auto filter = candidate.make();
-      filter->initialize(protocol.setup);
+      auto setup = protocol.setup;
+      // Lagrange-Baumgarte, the sigma-point filters' default, refuses redundant constraints.
+      if (model == "rodarray1dof" && (candidate.name == "UKF" || candidate.name == "SSUKF"))
+        setup.parameters = {{"integrator", "ali3p"}};
+      filter->initialize(setup);
       for (std::size_t i = 0; i < 10; ++i) filter->step(protocol.measurements[i]);  // warm-up
       CHECK(allocationsOverSteps(*filter, protocol.measurements, 10, 60) == 0);
     }

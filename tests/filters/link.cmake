@@ -1,5 +1,5 @@
 # Filters are tested through their static libraries (the plugin path has its own tests).
-foreach(lib mbobs_model_fourbar mbobs_model_fivebar
+foreach(lib mbobs_model_fourbar mbobs_model_fivebar mbobs_model_planar
             mbobs_sensor_gyroscope mbobs_sensor_encoder mbobs_sensor_accelerometer
             mbobs_sensor_velocity mbobs_sensor_angle
             mbobs_filter_errorEKF mbobs_filter_errorEKF_FE mbobs_filter_DEKF mbobs_filter_UKF mbobs_filter_SSUKF

@@ -9,6 +9,10 @@
 #ifdef HAVE_MBOBS_MODEL_FIVEBAR
 #include "fivebar.hpp"
 #endif
+#ifdef HAVE_MBOBS_MODEL_PLANAR
+#include "planar_model.hpp"
+#include "support/mechanism_files.hpp"
+#endif
 #ifdef HAVE_MBOBS_SENSOR_GYROSCOPE
 #include "gyroscope.hpp"
 #endif
@@ -27,6 +31,10 @@ std::unique_ptr<mbobs::Model> makeModel(const std::string& name) {
 #endif
 #ifdef HAVE_MBOBS_MODEL_FIVEBAR
   if (name == "fivebar") return std::make_unique<mbobs::models::FiveBar>();
+#endif
+#ifdef HAVE_MBOBS_MODEL_PLANAR
+  if (name == "rodarray1dof")  // redundant constraints: configs/mechanisms/rodarray1dof.json
+    return mbobs::models::planar::loadPlanarModel(mbobs_test::mechanismFile("rodarray1dof.json"));
 #endif
   throw mbobs::InputError("test protocol: no model " + name);
 }

@@ -28,7 +28,7 @@ struct Protocol {
   std::vector<mbobs::Measurement> measurements;
   mbobs::FilterSetup setup;
 
-  /// model: "fourbar" or "fivebar".
+  /// model: "fourbar", "fivebar" or "rodarray1dof" (the mechanism file, with redundant constraints).
   Protocol(const std::string& model, const std::vector<SensorRequest>& sensors,
            std::uint64_t seed = 10, double duration = 10.0, double dt = 5e-3);
   /// The filter `make` builds, run with `parameters` on this protocol; `repetitions` > 1 takes
