@@ -96,6 +96,7 @@ private:
   bool projectionGain(const Eigen::MatrixXd& S);
 
   DekfProjectionsOptions options_;
+  std::unique_ptr<Model> independentRows_;  ///< the model without its redundant rows, if it has any
   std::unique_ptr<AccelerationSolver> accelerations_;
   ConstraintResiduals residuals_;  // [Φ − b; Φq q̇ − ḃ] at the step's time
   std::unique_ptr<KalmanUpdate> update_;

@@ -6,6 +6,7 @@
 #include "diekf_pm_parameters.hpp"
 #include "full_state_options.hpp"
 #include "small_cholesky.hpp"
+#include "mbobs/independent_constraints.hpp"
 
 namespace mbobs::filters {
 namespace {
@@ -16,6 +17,8 @@ const FullStateOptions::Keys kKeys{"max_iterations", 2000, "perfect_measurement_
 void DiekfPm::initialize(const FilterSetup& setup) {
   refuseGates(setup);
   begin(setup);
+  // Redundant rows would make D P Dᵀ singular: the constraints through independent rows.
+  model_ = &independentConstraintsOf(*model_, state_.q, independentRows_);
   options_ = FullStateOptions::read(setup.parameters, parametersLocation(), NoiseParameters::defaultsFor(name(), *model_), kKeys);
   resolved_ = options_.resolved(kKeys);
 

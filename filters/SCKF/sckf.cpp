@@ -4,6 +4,7 @@
 
 #include "full_state_options.hpp"
 #include "small_cholesky.hpp"
+#include "mbobs/independent_constraints.hpp"
 #include "sckf_parameters.hpp"
 
 namespace mbobs::filters {
@@ -14,6 +15,8 @@ const FullStateOptions::Keys kKeys{"max_constraint_iterations", 5, "constraint_n
 
 void Sckf::initialize(const FilterSetup& setup) {
   begin(setup);
+  // Redundant rows would make D P Dᵀ singular: the constraints through independent rows.
+  model_ = &independentConstraintsOf(*model_, state_.q, independentRows_);
   options_ = FullStateOptions::read(setup.parameters, parametersLocation(), NoiseParameters::defaultsFor(name(), *model_), kKeys);
   resolved_ = options_.resolved(kKeys);
 

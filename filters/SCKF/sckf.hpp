@@ -93,6 +93,7 @@ private:
   bool appliedLastStep_ = false;  // whether the last step applied any reading
   FullStateNoise plantNoise_;
   ConstraintResiduals residuals_;  // [Φ − b; Φq q̇ − ḃ] at the step's time
+  std::unique_ptr<Model> independentRows_;  ///< the model without its redundant rows, if it has any
   std::unique_ptr<AccelerationSolver> accelerations_;
   std::unique_ptr<KalmanUpdate> update_;
   Eigen::MatrixXd H_, hqpp_, D_, DP_, S_, xi_, Kt_, scratch_;
