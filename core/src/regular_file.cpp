@@ -13,7 +13,6 @@ namespace mbobs::detail {
 namespace {
 
 std::string fileKind(mode_t mode) {
-  if (S_ISDIR(mode)) return "a folder";
   if (S_ISCHR(mode)) return "a character device";
   if (S_ISBLK(mode)) return "a block device";
   if (S_ISFIFO(mode)) return "a FIFO";

@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 
 #include "mbobs/error.hpp"
+#include "small_cholesky.hpp"
 
 namespace mbobs::filters {
 namespace {
@@ -17,28 +18,6 @@ constexpr Eigen::Index kPlainCholeskyLimit = 32;
 // five-bar's two gyroscopes; the vehicle configs update sequentially).
 constexpr int kPlainBatchReadings = 8;
 
-// Unblocked Cholesky of the lower triangle of a (n×n, what LLT reads) into l (which may be a),
-// column by column;
-// N > 0 fixes n at compile time (the loops unroll: the linkages' 2 and 4 states), N = 0 reads it
-// at run time. A NaN or Inf anywhere in the triangle reaches a later pivot as NaN or ±Inf, which
-// the pivot test refuses.
-template <int N>
-bool choleskyAccepts(const double* a, double* l, Eigen::Index runtimeSize) {
-  const Eigen::Index n = N > 0 ? N : runtimeSize;
-  for (Eigen::Index j = 0; j < n; ++j) {
-    double pivot = a[j * n + j];
-    for (Eigen::Index k = 0; k < j; ++k) pivot -= l[k * n + j] * l[k * n + j];
-    if (!(pivot > 0.0 && pivot < std::numeric_limits<double>::infinity())) return false;
-    const double diagonal = std::sqrt(pivot);
-    l[j * n + j] = diagonal;
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      double value = a[j * n + i];
-      for (Eigen::Index k = 0; k < j; ++k) value -= l[k * n + i] * l[k * n + j];
-      l[j * n + i] = value / diagonal;
-    }
-  }
-  return true;
-}
 }  // namespace
 
 KalmanUpdate::KalmanUpdate(int stateSize, int channels)
@@ -163,7 +142,7 @@ bool plainBatchKernel(Eigen::Index n, Eigen::Index ld, const double* h, const do
       for (int a = b; a < K; ++a) L[b * K + a] += hpColumn[a] * hColumn[b];
   }
   for (int a = 0; a < K; ++a) L[a * K + a] += rn[a];
-  if (!choleskyAccepts<K>(L, L, K)) return false;
+  if (!choleskyAccepts<K>(L, L, K, K)) return false;
   // νᵀ S⁻¹ ν = |L⁻¹ ν|².
   nis = 0.0;
   {
@@ -342,9 +321,9 @@ bool isPositiveDefinite(const Eigen::MatrixXd& P, Eigen::MatrixXd& scratch) {
     return llt.info() == Eigen::Success;
   }
   switch (n) {
-    case 2: return choleskyAccepts<2>(P.data(), scratch.data(), n);
-    case 4: return choleskyAccepts<4>(P.data(), scratch.data(), n);
-    default: return choleskyAccepts<0>(P.data(), scratch.data(), n);
+    case 2: return choleskyAccepts<2>(P.data(), scratch.data(), n, n);
+    case 4: return choleskyAccepts<4>(P.data(), scratch.data(), n, n);
+    default: return choleskyAccepts<0>(P.data(), scratch.data(), n, n);
   }
 }
 

@@ -1,32 +1,9 @@
 #include "small_cholesky.hpp"
 
-#include <cmath>
-#include <limits>
-
 #include <Eigen/Cholesky>
 
 namespace mbobs::filters {
 namespace {
-
-bool acceptedPivot(double pivot) { return pivot > 0.0 && pivot < std::numeric_limits<double>::infinity(); }
-
-// Column by column (left-looking), reading only the lower triangle.
-bool plainCholesky(Eigen::Ref<Eigen::MatrixXd>& S) {
-  const Eigen::Index n = S.rows();
-  for (Eigen::Index j = 0; j < n; ++j) {
-    double pivot = S(j, j);
-    for (Eigen::Index k = 0; k < j; ++k) pivot -= S(j, k) * S(j, k);
-    if (!acceptedPivot(pivot)) return false;
-    const double diagonal = std::sqrt(pivot);
-    S(j, j) = diagonal;
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      double value = S(i, j);
-      for (Eigen::Index k = 0; k < j; ++k) value -= S(i, k) * S(j, k);
-      S(i, j) = value / diagonal;
-    }
-  }
-  return true;
-}
 
 // x ← L⁻ᵀ L⁻¹ x for one column x of `n` entries at `x`.
 void plainSolve(const Eigen::Ref<const Eigen::MatrixXd>& L, double* x) {
@@ -46,7 +23,7 @@ void plainSolve(const Eigen::Ref<const Eigen::MatrixXd>& L, double* x) {
 }  // namespace
 
 bool choleskyInPlace(Eigen::Ref<Eigen::MatrixXd> S) {
-  if (S.rows() <= kPlainCholeskyRows) return plainCholesky(S);
+  if (S.rows() <= kPlainCholeskyRows) return choleskyAccepts<0>(S.data(), S.data(), S.rows(), S.outerStride());
   // LLT's pivot test (x ≤ 0) lets a NaN through: the lower triangle is tested first.
   for (Eigen::Index j = 0; j < S.cols(); ++j)
     if (!S.col(j).tail(S.rows() - j).allFinite()) return false;
