@@ -26,6 +26,7 @@ struct CornerConstants {
   double rollingResistance = 0.0; ///< f_r
   double wheelSpeedScale = 1.0;   ///< ω_ε, rad/s
   double spinInertia = 0.0;       ///< I_s, kg·m²
+  double feedforwardSlipLimit = 0.0;  ///< κ_l of feedforwardShare (0: no limit)
   const Terrain* terrain = nullptr;
   const TyreModel* tyre = nullptr;
   const ContactKinematics* contact = nullptr;
@@ -66,6 +67,19 @@ inline V3<T> constant(const Eigen::Vector3d& v) {
   return {T(v.x()), T(v.y()), T(v.z())};
 }
 
+/// The share of a feed-forward torque the wheel keeps at longitudinal slip κ: 1 until the slip
+/// in the torque's direction reaches κ_l, fading (smoothstep, C¹) to 0 at 2 κ_l, as a driver's
+/// ABS and traction control keep a wheel from locking or spinning up. Without it, a torque that
+/// asks for more than the tyre can give in combined slip runs the wheel away.
+template <class T>
+T feedforwardShare(const T& kappa, double torque, double limit) {
+  if (!(limit > 0.0) || torque == 0.0) return T(1.0);
+  const T s = ((torque > 0.0 ? 1.0 : -1.0) / limit) * kappa - 1.0;
+  if (!(value(s) > 0.0)) return T(1.0);
+  if (value(s) >= 1.0) return T(0.0);
+  return 1.0 - (s * s) * (3.0 - 2.0 * s);
+}
+
 /// The radial deflection δ of the wheel circle (centre c, axis a, radius R) against the terrain
 /// plane at the wheel, with the ground normal and the pieces the forces reuse.
 template <class T>
@@ -96,7 +110,8 @@ Deflection<T> deflection(const CornerConstants& k, const V3<T>& c, const V3<T>& 
 template <class T>
 CornerForces<T> cornerForces(const CornerConstants& k, const V3<T>& c, const V3<T>& a, const V3<T>& w,
                              const V3<T>& cd, const V3<T>& ad, const V3<T>& wd, const T& thd,
-                             double driveTorque, double brakeTorque, CornerDiagnostics* diagnostics) {
+                             double driveTorque, double brakeTorque, double feedforwardTorque,
+                             CornerDiagnostics* diagnostics) {
   CornerForces<T> out;
   const double Is = k.spinInertia;
   // Spin inertia: σ = θ̇ + ẇ·(a × w), β = ẇ·(ȧ × w) (vehicle_model.hpp).
@@ -108,7 +123,7 @@ CornerForces<T> cornerForces(const CornerConstants& k, const V3<T>& c, const V3<
   out.onAngle = -Is * beta;
   // Drive and brake torques between knuckle and wheel.
   const T spinSign = tanh(thd / k.wheelSpeedScale);
-  out.onAngle = out.onAngle + driveTorque - brakeTorque * spinSign;
+  out.onAngle = out.onAngle + (driveTorque + feedforwardTorque) - brakeTorque * spinSign;
   if (diagnostics) diagnostics->spin = value(sigma);
 
   // Radial spring and damper: Q = −Fz ∂δ/∂q.
@@ -139,6 +154,7 @@ CornerForces<T> cornerForces(const CornerConstants& k, const V3<T>& c, const V3<
   const ContactSlip slip = k.contact->evaluate(motion);
   const TyreForces tf = k.tyre->forces(slip.tyreSlip(value(Fz)));
   T Fx = tf.longitudinal_N, Fy = tf.lateral_N;
+  T kappa = slip.longitudinalSlip;
   V3<T> x = constant<T>(slip.heading), y = constant<T>(slip.lateral);
   if constexpr (IsDual<T>::value) {
     const V3<T> dv = variationOf(carrier), da = variationOf(a);
@@ -147,6 +163,7 @@ CornerForces<T> cornerForces(const CornerConstants& k, const V3<T>& c, const V3<
     const T dAlpha = rowDot(slip.dAngle_dVelocity, dv) + rowDot(slip.dAngle_dAxis, da);
     const T dGamma = rowDot(slip.dCamber_dAxis, da);
     const T dFz = variation(Fz);
+    kappa = kappa + dKappa;
     Fx = Fx + tf.dFx_dLoad * dFz + tf.dFx_dSlip * dKappa + tf.dFx_dAngle * dAlpha + tf.dFx_dCamber * dGamma;
     Fy = Fy + tf.dFy_dLoad * dFz + tf.dFy_dSlip * dKappa + tf.dFy_dAngle * dAlpha + tf.dFy_dCamber * dGamma;
     x = x + matVec(slip.dHeading_dAxis, da);
@@ -166,6 +183,8 @@ CornerForces<T> cornerForces(const CornerConstants& k, const V3<T>& c, const V3<
     out.onAngle = out.onAngle + dot(tau, a);
   }
   out.onAngle = out.onAngle - (k.rollingResistance * R) * Fz * spinSign;
+  if (feedforwardTorque != 0.0 && k.feedforwardSlipLimit > 0.0)
+    out.onAngle = out.onAngle - feedforwardTorque * (1.0 - feedforwardShare(kappa, feedforwardTorque, k.feedforwardSlipLimit));
   if (diagnostics) {
     diagnostics->load = value(Fz);
     diagnostics->slip = slip.longitudinalSlip;

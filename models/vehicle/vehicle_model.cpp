@@ -244,10 +244,13 @@ void VehicleModel::inputs(double t, VectorRef values) const {
 }
 
 double VehicleModel::driveTorque(int k, double t) const {
-  const ManeuverInputs in = maneuver_->at(t);
-  const double drive = isFront(k) ? 0.0 : 0.5 * (in.driveTorque + parameters_.driveTorqueBias);
-  return drive + feedforwardTorque_[static_cast<std::size_t>(k)][in.longitudinalAcceleration >= 0.0 ? 0 : 1] *
-                     in.longitudinalAcceleration;
+  if (isFront(k)) return 0.0;
+  return 0.5 * (maneuver_->at(t).driveTorque + parameters_.driveTorqueBias);
+}
+
+double VehicleModel::feedforwardTorque(int k, double t) const {
+  const double ax = maneuver_->at(t).longitudinalAcceleration;
+  return feedforwardTorque_[static_cast<std::size_t>(k)][ax >= 0.0 ? 0 : 1] * ax;
 }
 
 double VehicleModel::brakeTorque(int k, double t) const {
@@ -262,6 +265,7 @@ void VehicleModel::setFeedforward() {
   // whole mass plus the wheels' spin inertia seen at the contact (I_s / r²), shared by the
   // driven wheels when a_x ≥ 0 and by the brakes when a_x < 0, each wheel's share turned into a
   // torque at its static loaded radius r. Resistances (drag, rolling) are in the measurement.
+  // feedforward_slip_limit fades a wheel's torque out beyond that slip (detail::feedforwardShare).
   const auto& p = parameters_;
   double equivalentMass = p.chassisMass + 4.0 * p.wheelMass;
   std::array<double, 4> radius{};
@@ -578,6 +582,7 @@ detail::CornerConstants cornerConstants(const VehicleParameters& p, const Terrai
   k.rollingResistance = p.rollingResistance;
   k.wheelSpeedScale = p.wheelSpeedRegularization;
   k.spinInertia = p.wheelSpinInertia;
+  k.feedforwardSlipLimit = p.feedforwardSlipLimit;
   k.terrain = &terrain;
   k.tyre = &tyre;
   k.contact = &contact;
@@ -624,7 +629,8 @@ void VehicleModel::forces(ConstVectorRef q, ConstVectorRef qp, double t, VectorR
     Q[travel(k)] += preload_[K] - springRate_[K] * q[travel(k)] - damperRate_[K] * qp[travel(k)];
     const auto corner = detail::cornerForces<double>(constants[axleOf(k)], v3(q, centre(k)), v3(q, axis(k)), wq,
                                                      v3(qp, centre(k)), v3(qp, axis(k)), wd, qp[wheelAngle(k)],
-                                                     driveTorque(k, t), brakeTorque(k, t), nullptr);
+                                                     driveTorque(k, t), brakeTorque(k, t), feedforwardTorque(k, t),
+                                                     nullptr);
     addQ(Q, centre(k), corner.onCentre);
     addQ(Q, axis(k), corner.onAxis);
     addQ(Q, w, corner.onZ);
@@ -659,7 +665,7 @@ void VehicleModel::addForceJacobians(ConstVectorRef q, ConstVectorRef qp, double
     const auto corner = detail::cornerForces<D>(constants[axleOf(k)], variables(q, centre(k), 0), variables(q, axis(k), 3), wq,
                                                 variables(qp, centre(k), 9), variables(qp, axis(k), 12), wd,
                                                 D::variable(qp[wheelAngle(k)], 18), driveTorque(k, t),
-                                                brakeTorque(k, t), nullptr);
+                                                brakeTorque(k, t), feedforwardTorque(k, t), nullptr);
     const auto rows = cornerRows(k);
     const D* outputs[10] = {&corner.onCentre.x, &corner.onCentre.y, &corner.onCentre.z,
                             &corner.onAxis.x,   &corner.onAxis.y,   &corner.onAxis.z,
@@ -713,7 +719,7 @@ CornerState VehicleModel::cornerState(int k, ConstVectorRef q, ConstVectorRef qp
   const auto constants = cornerConstants(parameters_, *terrain_, tyres_, *contact_);
   detail::CornerDiagnostics d;
   detail::cornerForces<double>(constants[axleOf(k)], v3(q, centre(k)), v3(q, axis(k)), v3(q, w), v3(qp, centre(k)),
-                               v3(qp, axis(k)), v3(qp, w), qp[wheelAngle(k)], 0.0, 0.0, &d);
+                               v3(qp, axis(k)), v3(qp, w), qp[wheelAngle(k)], 0.0, 0.0, 0.0, &d);
   CornerState s;
   s.deflection_m = d.deflection;
   s.load_N = d.load;

@@ -79,6 +79,9 @@
 ///                 m_eq a_x along the car (m_eq = the whole mass + Σ I_s/r_k², r_k the static
 ///                 loaded radius), shared drive_front_share : 1 − drive_front_share between the
 ///                 axles for a_x ≥ 0 and brake_front_share : 1 − brake_front_share for a_x < 0;
+///                 with feedforward_slip_limit κ_l > 0, a wheel keeps all its torque up to a slip
+///                 κ_l in the torque's direction and none beyond 2 κ_l (smoothstep between, in K
+///                 and C too), as ABS and traction control keep a wheel from locking or spinning;
 ///   drag          on r0: −½ ρ C_d A |ṙ0| ṙ0.
 ///
 /// Force Jacobians K = −∂Q/∂q, C = −∂Q/∂q̇ (forceJacobians): exact, including the inertia forces
@@ -244,7 +247,8 @@ private:
   void addMass(ConstVectorRef q, Add&& add) const;
   template <class AddK, class AddC>
   void addForceJacobians(ConstVectorRef q, ConstVectorRef qp, double t, AddK&& addK, AddC&& addC) const;
-  double driveTorque(int k, double t) const;
+  double driveTorque(int k, double t) const;        ///< N·m, the maneuver's drive torque on wheel k
+  double feedforwardTorque(int k, double t) const;  ///< N·m, the a_x feed-forward's torque on wheel k
   double brakeTorque(int k, double t) const;
 
   VehicleParameters parameters_;

@@ -44,6 +44,8 @@ inline constexpr auto kVehicleParameters = std::to_array<ParameterDeclaration>({
     {"brake_front_share", declared::T::nonNegative, "1", "0.6", "at most 1", "the front axle's share of the brake torque"},
     {"drive_front_share", declared::T::nonNegative, "1", "0.0", "at most 1",
      "the front wheels' share of a longitudinal feed-forward's drive torque"},
+    {"feedforward_slip_limit", declared::T::nonNegative, "1", "0.0", "",
+     "the longitudinal slip beyond which a wheel's feed-forward torque fades out, gone at twice it (0: never)"},
     {"wheel_speed_regularization_rad_s", declared::T::positive, "rad/s", "0.5", "",
      "ω_ε of the tanh in the brakes and the rolling resistance"},
     {"air_density_kg_m3", declared::T::nonNegative, "kg/m^3", "1.2", "", "the air density"},

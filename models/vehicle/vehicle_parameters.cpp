@@ -110,6 +110,7 @@ VehicleParameters VehicleParameters::fromJson(const nlohmann::json& j, const std
   if (p.driveFrontShare > 1.0)
     throw InputError(r.locationOf("drive_front_share") + ": expected a fraction from 0 to 1, got " +
                      text(p.driveFrontShare));
+  p.feedforwardSlipLimit = r.nonNegativeNumber("feedforward_slip_limit", p.feedforwardSlipLimit);
   p.wheelSpeedRegularization = r.positiveNumber("wheel_speed_regularization_rad_s", p.wheelSpeedRegularization);
   p.airDensity = r.nonNegativeNumber("air_density_kg_m3", p.airDensity);
   p.dragCoefficient = r.nonNegativeNumber("drag_coefficient", p.dragCoefficient);
@@ -157,6 +158,7 @@ nlohmann::json VehicleParameters::toJson() const {
       {"brake_disc_radius_m", brakeDiscRadius},
       {"brake_front_share", brakeFrontShare},
       {"drive_front_share", driveFrontShare},
+      {"feedforward_slip_limit", feedforwardSlipLimit},
       {"wheel_speed_regularization_rad_s", wheelSpeedRegularization},
       {"air_density_kg_m3", airDensity},
       {"drag_coefficient", dragCoefficient},

@@ -20,7 +20,8 @@
 ///   slip_low_speed_m_s (0.5: v_low of the slip regularization), rolling_resistance_coefficient
 ///   (0.015), brake_pad_friction (0.4), brake_piston_area_m2 (7e-4), brake_disc_radius_m (0.1),
 ///   brake_front_share (0.6), drive_front_share (0: the share of the front wheels in the drive
-///   torque of a longitudinal feed-forward, vehicle_model.hpp), wheel_speed_regularization_rad_s (0.5: ω_ε of the tanh in brakes and
+///   torque of a longitudinal feed-forward, vehicle_model.hpp), feedforward_slip_limit (0: the slip
+///   beyond which that feed-forward's torque fades out, vehicle_model.hpp), wheel_speed_regularization_rad_s (0.5: ω_ε of the tanh in brakes and
 ///   rolling resistance), air_density_kg_m3 (1.2), drag_coefficient (0.8), frontal_area_m2 (1.2),
 ///   gravity_m_s2 (−9.81, along z), steering_ratio (1: the maneuver's steering column divided by
 ///   this is the road-wheel angle), ackermann (0: parallel steer; 1: full Ackermann; above 1, up to
@@ -72,6 +73,7 @@ struct VehicleParameters {
   double brakeDiscRadius = 0.1;                                 ///< m
   double brakeFrontShare = 0.6;                                 ///< of the total brake torque
   double driveFrontShare = 0.0;  ///< of a longitudinal feed-forward's drive torque (0: rear drive)
+  double feedforwardSlipLimit = 0.0;  ///< κ_l at which the feed-forward's torque starts to fade (0: never)
   double wheelSpeedRegularization = 0.5;                        ///< ω_ε, rad/s
   double airDensity = 1.2;                                      ///< kg/m³
   double dragCoefficient = 0.8;

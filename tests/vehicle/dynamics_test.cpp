@@ -287,6 +287,39 @@ TEST_CASE("vehicle: the longitudinal feed-forward gives the measured acceleratio
   }
 }
 
+TEST_CASE("vehicle: the feed-forward's slip limit keeps a wheel from locking under a demand beyond friction",
+          "[vehicle][dynamics][feedforward]") {
+  // A log asking for −14 m/s², beyond what the default tyres (μx 1) give: without a limit the
+  // feed-forward's brake torques lock the wheels; with feedforward_slip_limit 0.1 every wheel's
+  // slip stays inside the fade band (above −0.2) and the car still brakes near the tyres' peak.
+  const std::filesystem::path log =
+      vt::writeTemporary("feedforward-lock.csv", "time,ax,steer\n0,-14,0\n10,-14,0\n");
+  auto brake = [&](double limit, double& slowest, double& deceleration) {
+    const VehicleModel model = vt::makeModel(
+        {{"initial_speed_m_s", 25.0}, {"drag_coefficient", 0.0}, {"feedforward_slip_limit", limit},
+         {"maneuver", {{"file", log.string()}, {"time_column", "time"},
+                       {"columns", {{"steering_rad", "steer"}, {"drive_torque_Nm", nullptr},
+                                    {"brake_pressure_Pa", nullptr}, {"longitudinal_acceleration_m_s2", "ax"}}}}}});
+    auto stepper = ali3p(model, mbobs::LinearSolverChoice::automatic);
+    const Run r = run(model, *stepper, initial(model), 1.2);
+    CHECK(r.nonConverged == 0);
+    slowest = 0.0;
+    for (std::size_t i = 100; i < r.states.size(); ++i)
+      for (int k = 0; k < 4; ++k)
+        slowest = std::min(slowest, model.cornerState(k, r.states[i].q, r.states[i].qp).longitudinalSlip);
+    deceleration = (speedOf(r.states[100].qp) - speedOf(r.states[300].qp)) / 0.8;  // 0.4 to 1.2 s
+  };
+  double lockedSlip = 0.0, lockedDeceleration = 0.0, limitedSlip = 0.0, limitedDeceleration = 0.0;
+  brake(0.0, lockedSlip, lockedDeceleration);
+  brake(0.1, limitedSlip, limitedDeceleration);
+  WARN("a demand of 14 m/s²: slip " << lockedSlip << ", " << lockedDeceleration << " m/s² without a limit; "
+       << limitedSlip << ", " << limitedDeceleration << " m/s² with 0.1");
+  CHECK(lockedSlip < -0.5);
+  CHECK(limitedSlip > -0.2);
+  CHECK(limitedDeceleration > 8.0);
+  CHECK(limitedDeceleration > lockedDeceleration);
+}
+
 TEST_CASE("vehicle: a steady turn has the yaw rate v·δ/(L + K v²)", "[vehicle][dynamics]") {
   for (double delta : {0.04, -0.04}) {
     // Steering ramped in over 1 s and held; a drive torque that about holds the speed.

@@ -80,6 +80,59 @@ TEST_CASE("vehicle: K and C match central differences of the forces (tyre with s
                       32);
 }
 
+TEST_CASE("vehicle: K and C match central differences where the feed-forward's slip limit fades a torque",
+          "[vehicle][derivatives][feedforward]") {
+  // Feed-forward of +3 m/s² on every wheel (half the drive in front) with a slip limit of 0.02;
+  // each wheel's spin set so that its slip is 0.03, in the middle of the fade band.
+  const std::string log = vt::writeTemporary("feedforward-fade.csv", "time,ax,steer\n0,3,0.05\n10,3,0.05\n");
+  const VehicleModel model = vt::makeModel(
+      {{"drive_front_share", 0.5}, {"feedforward_slip_limit", 0.02},
+       {"maneuver", {{"file", log}, {"time_column", "time"},
+                     {"columns", {{"steering_rad", "steer"}, {"drive_torque_Nm", nullptr},
+                                  {"brake_pressure_Pa", nullptr}, {"longitudinal_acceleration_m_s2", "ax"}}}}}});
+  std::mt19937 rng(33);
+  const int n = L::n;
+  for (int trial = 0; trial < 4; ++trial) {
+    const double t = 1.0 + trial;
+    auto s = vt::randomState(model, rng, t);
+    for (int k = 0; k < 4; ++k) {
+      // κ is affine in the spin rate: two evaluations place it.
+      const double w0 = s.qp[L::wheelAngle(k)];
+      const double k0 = model.cornerState(k, s.q, s.qp).longitudinalSlip;
+      s.qp[L::wheelAngle(k)] = w0 + 1.0;
+      const double k1 = model.cornerState(k, s.q, s.qp).longitudinalSlip;
+      s.qp[L::wheelAngle(k)] = w0 + (0.03 - k0) / (k1 - k0);
+      const auto corner = model.cornerState(k, s.q, s.qp);
+      REQUIRE(corner.load_N > 100.0);
+      REQUIRE(corner.longitudinalSlip == Approx(0.03).epsilon(1e-3));
+    }
+    Eigen::MatrixXd K(n, n), C(n, n);
+    model.forceJacobians(s.q, s.qp, t, K, C);
+    auto byPosition = [&](const Eigen::VectorXd& x) {
+      Eigen::VectorXd Q(n);
+      model.forces(x, s.qp, t, Q);
+      return Q;
+    };
+    auto byVelocity = [&](const Eigen::VectorXd& x) {
+      Eigen::VectorXd Q(n);
+      model.forces(s.q, x, t, Q);
+      return Q;
+    };
+    CHECK(vt::relativeError(K, -vt::jacobianFD(byPosition, s.q, 1e-7)) < 1e-6);
+    CHECK(vt::relativeError(C, -vt::jacobianFD(byVelocity, s.qp, 1e-6)) < 1e-6);
+    // The fade is really acting: the same state without the limit has other forces on the wheels.
+    Eigen::VectorXd limited(n), full(n);
+    model.forces(s.q, s.qp, t, limited);
+    const VehicleModel unlimited = vt::makeModel(
+        {{"drive_front_share", 0.5},
+         {"maneuver", {{"file", log}, {"time_column", "time"},
+                       {"columns", {{"steering_rad", "steer"}, {"drive_torque_Nm", nullptr},
+                                    {"brake_pressure_Pa", nullptr}, {"longitudinal_acceleration_m_s2", "ax"}}}}}});
+    unlimited.forces(s.q, s.qp, t, full);
+    for (int k = 0; k < 4; ++k) CHECK(full[L::wheelAngle(k)] - limited[L::wheelAngle(k)] > 10.0);
+  }
+}
+
 TEST_CASE("vehicle: at rest the forces are minus the gradient of the potential energy", "[vehicle]") {
   const VehicleModel model =
       vt::makeModel({{"suspension_preload_N", {1500.0, 1800.0}}, {"tyre", {{"type", "frictionless"}}}});
