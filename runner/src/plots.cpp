@@ -232,7 +232,8 @@ std::string trackPlotScript(const std::string& csv, const std::string& png, cons
 
 namespace {
 
-/// One filter's point on one panel: means and standard deviations over the repetitions.
+/// One filter's point on one panel: the mean over the repetitions and, for the bar, the range
+/// (a ±1 standard deviation bar reaches below zero on a log axis whenever the runs scatter widely).
 struct CostPoint {
   std::vector<double> rmse, cost;
   double mean(const std::vector<double>& v) const {
@@ -240,13 +241,8 @@ struct CostPoint {
     for (const double x : v) sum += x;
     return sum / static_cast<double>(v.size());
   }
-  double sd(const std::vector<double>& v) const {
-    if (v.size() < 2) return 0.0;
-    const double m = mean(v);
-    double squares = 0.0;
-    for (const double x : v) squares += (x - m) * (x - m);
-    return std::sqrt(squares / static_cast<double>(v.size() - 1));
-  }
+  double smallest(const std::vector<double>& v) const { return *std::min_element(v.begin(), v.end()); }
+  double largest(const std::vector<double>& v) const { return *std::max_element(v.begin(), v.end()); }
 };
 
 /// The filters of a panel that no other beats in both cost and accuracy, by increasing cost.
@@ -278,7 +274,7 @@ StudyPlot studyPlot(const Experiment& e, const std::vector<RunResult>& runs, con
   const int filters = static_cast<int>(e.filters.size());
   std::ostringstream data, fronts;
   data << "# blocks: panel * " << filters << " + filter, then " << out.panels << " Pareto fronts; columns: filter, "
-       << "µs per step, position RMSE (means over repetitions), their standard deviations, repetitions\n";
+       << "µs per step (mean over repetitions), position RMSE (mean, smallest, largest over repetitions), repetitions\n";
   std::vector<std::string> titles;
   for (const auto& [key, points] : panels) {
     std::string title = e.sensorSets[static_cast<std::size_t>(key.second)].name;
@@ -291,8 +287,8 @@ StudyPlot studyPlot(const Experiment& e, const std::vector<RunResult>& runs, con
       if (it == points.end()) data << "NaN NaN NaN NaN 0\n";
       else {
         const CostPoint& p = it->second;
-        data << p.mean(p.cost) << ' ' << p.mean(p.rmse) << ' ' << p.sd(p.cost) << ' ' << p.sd(p.rmse) << ' '
-             << p.rmse.size() << '\n';
+        data << p.mean(p.cost) << ' ' << p.mean(p.rmse) << ' ' << p.smallest(p.rmse) << ' ' << p.largest(p.rmse)
+             << ' ' << p.rmse.size() << '\n';
       }
       data << "\n\n";
     }
@@ -333,8 +329,9 @@ std::string studyPlotScript(const Experiment& e, const std::vector<std::string>&
     << " noenhanced font ',10'\n"
     << "set encoding utf8\n"
     << "set output " << gnuplotString(png) << "\n"
-    << "set multiplot title " << gnuplotString(e.name + ": accuracy against cost (lower left is better; bars: ±1 standard "
-                                               "deviation over the repetitions; dashed: Pareto front)") << "\n"
+    << "set multiplot title " << gnuplotString(e.name + ": accuracy against cost (lower left is better; points: means "
+                                               "over the repetitions, bars: smallest to largest; dashed: Pareto "
+                                               "front)") << "\n"
     << "set logscale xy\nset grid\nunset key\n"  // whole decades: a log axis shows no tick inside one
     << "set offsets graph 0.1, graph 0.1, graph 0.1, graph 0.1\n"
     << "set xlabel 'cost (µs per filter step)'\nset ylabel " << gnuplotString(ylabel) << "\n";
@@ -345,7 +342,7 @@ std::string studyPlotScript(const Experiment& e, const std::vector<std::string>&
       << gnuplotString(dataFile) << " index " << n * filters + i
       << " using 1:2 with lines lw 1.5 dt 2 lc rgb '#555555' notitle";
     for (int f = 0; f < filters; ++f)
-      s << ", " << gnuplotString(dataFile) << " index " << i * filters + f << " using 2:3:5 with yerrorbars pt "
+      s << ", " << gnuplotString(dataFile) << " index " << i * filters + f << " using 2:3:4:5 with yerrorbars pt "
         << pointTypes[f % 6] << " ps 1.6 lc rgb '" << colours[f % 10] << "' notitle";
     s << "\n";
   }

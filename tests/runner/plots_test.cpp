@@ -129,7 +129,7 @@ TEST_CASE("a run's plot shows the estimation error with the filter's ±2σ in th
   CHECK_FALSE(contains(mbobs::runner::runPlotScript("h.csv", "p.png", run), "diverged"));
 }
 
-TEST_CASE("the accuracy-against-cost plot: error bars over the repetitions, the Pareto front, one legend",
+TEST_CASE("the accuracy-against-cost plot: bars over the repetitions' range, the Pareto front, one legend",
           "[runner][plots]") {
   mbobs::runner::Experiment e;
   e.name = "study";
@@ -151,7 +151,7 @@ TEST_CASE("the accuracy-against-cost plot: error bars over the repetitions, the 
     r.rmse->position = rmse;
     runs.push_back(r);
   };
-  add(0, 1.0, 0.2);  // A: cheap, two repetitions, mean 0.3, sd 0.1414
+  add(0, 1.0, 0.2);  // A: cheap, two repetitions, mean 0.3, from 0.2 to 0.4
   add(0, 1.0, 0.4);
   add(1, 2.0, 0.1);  // B: dearer and better: on the front
   add(2, 3.0, 0.2);  // C: dearer than B and worse: not on it
@@ -160,11 +160,12 @@ TEST_CASE("the accuracy-against-cost plot: error bars over the repetitions, the 
   runs.back().spec.filter = 3;
   const auto plot = mbobs::runner::studyPlot(e, runs, "a.dat", "a.png");
   INFO(plot.data);
-  CHECK(contains(plot.data, "\n0 1 0.3 0 0.141421 2\n"));
+  CHECK(contains(plot.data, "\n0 1 0.3 0.2 0.4 2\n"));
   CHECK(contains(plot.data, "Pareto front\n1 0.3\n2 0.1\n\n"));
   CHECK(contains(plot.data, "\n3 NaN NaN NaN NaN 0\n"));
   CHECK(contains(plot.script, "index 4 using 1:2 with lines"));  // the front, after the 4 filter blocks
-  CHECK(contains(plot.script, "using 2:3:5 with yerrorbars"));
+  CHECK(contains(plot.script, "using 2:3:4:5 with yerrorbars"));
+  CHECK(contains(plot.script, "bars: smallest to largest"));
   CHECK(contains(plot.script, "cost (µs per filter step)"));
   CHECK(contains(plot.script, "position RMSE of the DOFs (rad)"));
   CHECK(contains(plot.script, "'never (no run to the end: not drawn)'"));
