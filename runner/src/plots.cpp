@@ -87,6 +87,42 @@ std::string runTitle(const RunResult& run) {
          (run.status == RunStatus::diverged ? " at step " + std::to_string(run.divergedAtStep) : "") + ")";
 }
 
+/// For a diverged run, T_DIVERGED: the history's first t plus the steps until it diverged.
+std::string divergenceTime(const std::string& csv, const RunResult& run) {
+  if (run.status != RunStatus::diverged) return "";
+  std::ostringstream s;
+  s << "stats " << gnuplotString(csv) << " skip 1 using 1 nooutput\n"
+    << "T_DIVERGED = STATS_min + " << run.divergedAtStep << " * " << run.dt << "\n"
+    << "EARLY = T_DIVERGED < (STATS_min + STATS_max) / 2\n";
+  return s.str();
+}
+
+/// A dashed red line at T_DIVERGED on every panel, labelled on the side with room for it.
+std::string divergenceMarker(const RunResult& run) {
+  if (run.status != RunStatus::diverged) return "";
+  const std::string label = gnuplotString("diverged (step " + std::to_string(run.divergedAtStep) + ")");
+  std::ostringstream s;
+  s << "set arrow 1 from T_DIVERGED, graph 0 to T_DIVERGED, graph 1 nohead lw 2 dt 2 lc rgb '#d62728' front\n"
+    << "if (EARLY) { set label 1 " << label << " at T_DIVERGED, graph 0.92 left offset 0.7,0 textcolor rgb '#d62728' "
+    << "front } else { set label 1 " << label << " at T_DIVERGED, graph 0.92 right offset -0.7,0 textcolor rgb "
+    << "'#d62728' front }\n";
+  return s.str();
+}
+
+/// The axis label of a model output: an angle in degrees (the field's unit), otherwise the name
+/// with its unit suffix written as a unit ("yaw_rate_rad_s" → "yaw_rate (rad/s)").
+std::string outputLabel(const std::string& name) {
+  static const std::pair<const char*, const char*> suffixes[] = {
+      {"_rad_s2", "rad/s²"}, {"_rad_s", "rad/s"}, {"_rad", "deg"}, {"_m_s2", "m/s²"}, {"_m_s", "m/s"},
+      {"_m", "m"},           {"_Nm", "N·m"},      {"_N", "N"},     {"_deg", "deg"}};
+  for (const auto& [suffix, unit] : suffixes) {
+    const std::string tail = suffix;
+    if (name.size() > tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0)
+      return name.substr(0, name.size() - tail.size()) + " (" + unit + ")";
+  }
+  return name;
+}
+
 /// The preamble of a run's figure of `rows` panels per column, and, for a diverged run, the
 /// time it diverged at (T_DIVERGED: the history's first t plus the steps until then).
 std::string runPreamble(const std::string& csv, const std::string& png, const RunResult& run, int rows,
@@ -96,21 +132,11 @@ std::string runPreamble(const std::string& csv, const std::string& png, const Ru
     << "set encoding utf8\n"
     << "set output " << gnuplotString(png) << "\n"
     << "set datafile separator ','\n";
-  if (run.status == RunStatus::diverged)
-    s << "stats " << gnuplotString(csv) << " skip 1 using 1 nooutput\n"
-      << "T_DIVERGED = STATS_min + " << run.divergedAtStep << " * " << run.dt << "\n"
-      << "EARLY = T_DIVERGED < (STATS_min + STATS_max) / 2\n";
-  s << "set multiplot layout " << std::max(1, rows) << ",3 title " << gnuplotString(runTitle(run) + what) << "\n"
+  s << divergenceTime(csv, run) << "set multiplot layout " << std::max(1, rows) << ",3 title "
+    << gnuplotString(runTitle(run) + what) << "\n"
     << "set grid\nset xlabel 't (s)'\nset bmargin 6\nset key bmargin horizontal center box opaque\n"
-    << "set style fill transparent solid 0.25 noborder\n";
-  if (run.status == RunStatus::diverged) {
-    // The label on the side of the line with room for it.
-    const std::string label = gnuplotString("diverged (step " + std::to_string(run.divergedAtStep) + ")");
-    s << "set arrow 1 from T_DIVERGED, graph 0 to T_DIVERGED, graph 1 nohead lw 2 dt 2 lc rgb '#d62728' front\n"
-      << "if (EARLY) { set label 1 " << label << " at T_DIVERGED, graph 0.92 left offset 0.7,0 textcolor rgb '#d62728' "
-      << "front } else { set label 1 " << label << " at T_DIVERGED, graph 0.92 right offset -0.7,0 textcolor rgb "
-      << "'#d62728' front }\n";
-  }
+    << "set style fill transparent solid 0.25 noborder\n"
+    << divergenceMarker(run);
   return s.str();
 }
 
@@ -176,25 +202,33 @@ std::string outputPlotScript(const std::string& csv, const std::string& png, con
     << "set encoding utf8\n"
     << "set output " << gnuplotString(png) << "\n"
     << "set datafile separator ','\n"
-    << "set multiplot layout " << drawn.size() << ",2 title "
+    << divergenceTime(csv, run) << "set multiplot layout " << drawn.size() << ",2 title "
     << gnuplotString(run.filter + " on " + run.sensorSet + " (" + run.model + ", " + toString(run.status) +
               (run.status == RunStatus::diverged ? " at step " + std::to_string(run.divergedAtStep) : "") +
               "): model outputs against the log's references")
     << "\n"
     << "set grid\nset xlabel 't (s, the log''s clock)'\nset bmargin 6\nset key bmargin horizontal center box opaque\n"
-    << "set style fill transparent solid 0.25 noborder\n";
+    << "set style fill transparent solid 0.25 noborder\n"
+    << divergenceMarker(run);
+  // A diverged run's axes follow the reference (its span on either side): the steps where the
+  // estimate blew up would otherwise set the scale and flatten everything else.
+  const bool diverged = run.status == RunStatus::diverged;
   for (const auto& [name, truth] : drawn) {
-    // Angles in degrees, the unit of the field; other outputs in their own unit (the suffix).
     const bool angle = name.size() > 4 && name.compare(name.size() - 4, 4, "_rad") == 0;
     const std::string k = angle ? "57.29577951308232*" : "";
-    const std::string unit = angle ? name.substr(0, name.size() - 4) + " (deg)" : name;
+    const std::string unit = outputLabel(name);
     const std::string e = std::to_string(truth + 1), sd = std::to_string(truth + 2), t = std::to_string(truth);
+    if (diverged)
+      s << "stats " << gnuplotString(csv) << historyRows(run) << " using (" << k << "$" << t
+        << ") name 'REFERENCE' nooutput\nSPAN = REFERENCE_max - REFERENCE_min\n"
+        << "set yrange [REFERENCE_min - SPAN : REFERENCE_max + SPAN]\n";
     s << "set title " << gnuplotString(unit + ": estimate and measured") << "\nset ylabel " << gnuplotString(unit) << "\n"
       << "plot " << gnuplotString(csv) << historyRows(run) << " using 1:(" << k << "($" << e << "-2*$" << sd << ")):(" << k << "($" << e
       << "+2*$" << sd << ")) with filledcurves lc rgb '#4a90d9' title 'estimate ±2σ', " << gnuplotString(csv)
       << historyRows(run) << " using 1:(" << k << "$" << e << ") with lines lw 1 lc rgb '#1f4fbf' title 'estimate', "
       << gnuplotString(csv) << historyRows(run) << " using 1:(" << k << "$" << t
       << ") with lines lw 1 lc rgb '#d62728' title 'measured'\n"
+      << (diverged ? "set yrange [-SPAN : SPAN]\n" : "")
       // Only where the log has a reference (the band is NaN elsewhere), so a reference that covers
       // a segment of the run is drawn at the segment's scale.
       << "set title " << gnuplotString(unit + ": estimation error and the filter's ±2σ, where the log has a value")
@@ -202,7 +236,8 @@ std::string outputPlotScript(const std::string& csv, const std::string& png, con
       << "plot " << gnuplotString(csv) << historyRows(run) << " using 1:(-2*" << k << "$" << sd << "+0*$" << t << "):(2*" << k
       << "$" << sd << "+0*$" << t << ") with filledcurves lc rgb '#4a90d9' title '±2σ of the filter', " << gnuplotString(csv)
       << historyRows(run) << " using 1:(" << k << "($" << e << "-$" << t
-      << ")) with lines lw 1 lc rgb '#d62728' title 'estimate - measured'\n";
+      << ")) with lines lw 1 lc rgb '#d62728' title 'estimate - measured'\n"
+      << (diverged ? "set autoscale y\n" : "");
   }
   s << "unset multiplot\n";
   return s.str();

@@ -129,6 +129,30 @@ TEST_CASE("a run's plot shows the estimation error with the filter's ±2σ in th
   CHECK_FALSE(contains(mbobs::runner::runPlotScript("h.csv", "p.png", run), "diverged"));
 }
 
+TEST_CASE("an outputs plot labels units, marks a divergence and scales a diverged run by the reference", "[runner][plots]") {
+  mbobs::runner::RunResult run;
+  run.filter = "DEKF";
+  run.sensorSet = "imu";
+  run.model = "vehicle";
+  run.dofNames = {"x"};
+  run.outputNames = {"sideslip_rad", "yaw_rate_rad_s"};
+  run.dt = 0.005;
+  run.status = mbobs::runner::RunStatus::diverged;
+  run.divergedAtStep = 74992;
+  const std::string script =
+      mbobs::runner::outputPlotScript("h.csv", "p.png", run, {"sideslip_rad", "yaw_rate_rad_s"});
+  INFO(script);
+  for (const char* part : {"'sideslip (deg)'", "'yaw_rate (rad/s)'", "T_DIVERGED = STATS_min + 74992 * 0.005",
+                           "'diverged (step 74992)'", "stats 'h.csv' skip 1 using (57.29577951308232*$13) name 'REFERENCE'",
+                           "set yrange [REFERENCE_min - SPAN : REFERENCE_max + SPAN]", "set yrange [-SPAN : SPAN]"})
+    CHECK(contains(script, part));
+  CHECK(contains(script, "using 1:(57.29577951308232*$13) with lines lw 1 lc rgb '#d62728' title 'measured'"));
+  run.status = mbobs::runner::RunStatus::ok;
+  const std::string ok = mbobs::runner::outputPlotScript("h.csv", "p.png", run, {"sideslip_rad", "yaw_rate_rad_s"});
+  CHECK_FALSE(contains(ok, "T_DIVERGED"));
+  CHECK_FALSE(contains(ok, "yrange"));
+}
+
 TEST_CASE("the accuracy-against-cost plot: bars over the repetitions' range, the Pareto front, one legend",
           "[runner][plots]") {
   mbobs::runner::Experiment e;
