@@ -534,6 +534,37 @@ TEST_CASE("configs/rodarray1dof.json: every filter tracks the double parallelogr
   }
 }
 
+TEST_CASE("configs/track-sideslip.json: errorEKF on the 14-DOF car follows the measured sideslip of the real drive",
+          "[cli][vehicle]") {
+  // The shipped real-car study on its first 40 s (inside the development segment), errorEKF only:
+  // the estimate must follow the log's measured sideslip and yaw rate and beat the same model
+  // left uncorrected (measured: 0.41° and 0.0038 rad/s against 0.45° and 0.032 rad/s).
+  Sandbox box;
+  std::string text = readFile(sourceDir() + "/configs/track-sideslip.json");
+  for (std::size_t at = text.find("${experiment_dir}"); at != std::string::npos; at = text.find("${experiment_dir}", at))
+    text.replace(at, std::string("${experiment_dir}").size(), sourceDir() + "/configs");
+  auto experiment = nlohmann::json::parse(text);
+  experiment["duration"] = 40;
+  experiment["output"] = {{"plots", false}, {"history_csv", false}};
+  experiment["filters"] = nlohmann::json::array({experiment["filters"][0]});
+  REQUIRE(experiment["filters"][0]["plugin"] == "errorEKF");
+  std::ofstream(box.work / "track.json") << experiment.dump();
+  const auto r = box.run("run track.json --out track --parallel-timing");
+  INFO(r.err);
+  REQUIRE(r.exitCode == 0);
+  const auto results = nlohmann::json::parse(readFile(box.work / "track" / "results.json"));
+  REQUIRE(results["runs"].size() == 1);
+  const auto& run = results["runs"][0];
+  REQUIRE(run["status"] == "ok");
+  const auto& sideslip = run["outputs_rmse"]["sideslip_rad"];
+  const auto& yawRate = run["outputs_rmse"]["yaw_rate_rad_s"];
+  WARN("track drive, first 40 s: sideslip RMSE " << sideslip << " rad, yaw rate " << yawRate << " rad/s");
+  CHECK(sideslip["filter"].get<double>() < 0.5 / 57.29577951308232);
+  CHECK(sideslip["filter"].get<double>() < sideslip["uncorrected"].get<double>());
+  CHECK(yawRate["filter"].get<double>() < 0.01);
+  CHECK(yawRate["filter"].get<double>() < 0.2 * yawRate["uncorrected"].get<double>());
+}
+
 TEST_CASE("an output path that is a device, a FIFO or a symbolic link is never replaced", "[cli]") {
   Sandbox box;
   REQUIRE(::mkfifo((box.work / "fifo").c_str(), 0644) == 0);
