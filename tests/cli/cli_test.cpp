@@ -538,7 +538,7 @@ TEST_CASE("configs/track-sideslip.json: errorEKF on the 14-DOF car follows the m
           "[cli][vehicle]") {
   // The shipped real-car study on its first 40 s (inside the development segment), errorEKF only:
   // the estimate must follow the log's measured sideslip and yaw rate and beat the same model
-  // left uncorrected (measured: 0.41° and 0.0038 rad/s against 0.45° and 0.032 rad/s).
+  // left uncorrected (measured: 0.355° and 0.0029 rad/s against 0.448° and 0.032 rad/s).
   Sandbox box;
   std::string text = readFile(sourceDir() + "/configs/track-sideslip.json");
   for (std::size_t at = text.find("${experiment_dir}"); at != std::string::npos; at = text.find("${experiment_dir}", at))
@@ -559,8 +559,8 @@ TEST_CASE("configs/track-sideslip.json: errorEKF on the 14-DOF car follows the m
   const auto& sideslip = run["outputs_rmse"]["sideslip_rad"];
   const auto& yawRate = run["outputs_rmse"]["yaw_rate_rad_s"];
   WARN("track drive, first 40 s: sideslip RMSE " << sideslip << " rad, yaw rate " << yawRate << " rad/s");
-  CHECK(sideslip["filter"].get<double>() < 0.5 / 57.29577951308232);
-  CHECK(sideslip["filter"].get<double>() < sideslip["uncorrected"].get<double>());
+  CHECK(sideslip["filter"].get<double>() < 0.45 / 57.29577951308232);
+  CHECK(sideslip["filter"].get<double>() < 0.9 * sideslip["uncorrected"].get<double>());
   CHECK(yawRate["filter"].get<double>() < 0.01);
   CHECK(yawRate["filter"].get<double>() < 0.2 * yawRate["uncorrected"].get<double>());
 }
