@@ -11,6 +11,28 @@ namespace {
 namespace L = mbobs::vehicle::layout;
 using mbobs::vehicle::VehicleModel;
 
+/// K and C of the model at state s (time t) against central differences of forces(); returns them.
+std::pair<Eigen::MatrixXd, Eigen::MatrixXd> checkAgainstDifferences(const VehicleModel& model, const mbobs::State& s,
+                                                                    double t) {
+  const int n = L::n;
+  Eigen::MatrixXd K(n, n), C(n, n);
+  model.forceJacobians(s.q, s.qp, t, K, C);
+  auto byPosition = [&](const Eigen::VectorXd& x) {
+    Eigen::VectorXd Q(n);
+    model.forces(x, s.qp, t, Q);
+    return Q;
+  };
+  auto byVelocity = [&](const Eigen::VectorXd& x) {
+    Eigen::VectorXd Q(n);
+    model.forces(s.q, x, t, Q);
+    return Q;
+  };
+  INFO("|K| = " << K.cwiseAbs().maxCoeff() << ", |C| = " << C.cwiseAbs().maxCoeff());
+  CHECK(vt::relativeError(K, -vt::jacobianFD(byPosition, s.q, 1e-7)) < 1e-6);
+  CHECK(vt::relativeError(C, -vt::jacobianFD(byVelocity, s.qp, 1e-6)) < 1e-6);
+  return {K, C};
+}
+
 void checkForceJacobians(const VehicleModel& model, std::uint32_t seed) {
   std::mt19937 rng(seed);
   const int n = L::n;
@@ -18,23 +40,8 @@ void checkForceJacobians(const VehicleModel& model, std::uint32_t seed) {
     const double t = 0.3 + 0.6 * trial;  // steering, drive torque and brake pressure all non-zero
     const auto s = vt::randomState(model, rng, t);
     for (int k = 0; k < 4; ++k) REQUIRE(model.cornerState(k, s.q, s.qp).load_N > 100.0);
-    Eigen::MatrixXd K(n, n), C(n, n);
-    model.forceJacobians(s.q, s.qp, t, K, C);
-    auto byPosition = [&](const Eigen::VectorXd& x) {
-      Eigen::VectorXd Q(n);
-      model.forces(x, s.qp, t, Q);
-      return Q;
-    };
-    auto byVelocity = [&](const Eigen::VectorXd& x) {
-      Eigen::VectorXd Q(n);
-      model.forces(s.q, x, t, Q);
-      return Q;
-    };
-    const Eigen::MatrixXd Kfd = -vt::jacobianFD(byPosition, s.q, 1e-7);
-    const Eigen::MatrixXd Cfd = -vt::jacobianFD(byVelocity, s.qp, 1e-6);
-    INFO("trial " << trial << ": |K| = " << K.cwiseAbs().maxCoeff() << ", |C| = " << C.cwiseAbs().maxCoeff());
-    CHECK(vt::relativeError(K, Kfd) < 1e-6);
-    CHECK(vt::relativeError(C, Cfd) < 1e-6);
+    INFO("trial " << trial);
+    const auto [K, C] = checkAgainstDifferences(model, s, t);
     CHECK((K - K.transpose()).cwiseAbs().maxCoeff() > 1.0);  // really not symmetric
 
     // Sparse values: K and C themselves, on a symmetric pattern that holds every non-zero.
@@ -106,20 +113,8 @@ TEST_CASE("vehicle: K and C match central differences where the feed-forward's s
       REQUIRE(corner.load_N > 100.0);
       REQUIRE(corner.longitudinalSlip == Approx(0.03).epsilon(1e-3));
     }
-    Eigen::MatrixXd K(n, n), C(n, n);
-    model.forceJacobians(s.q, s.qp, t, K, C);
-    auto byPosition = [&](const Eigen::VectorXd& x) {
-      Eigen::VectorXd Q(n);
-      model.forces(x, s.qp, t, Q);
-      return Q;
-    };
-    auto byVelocity = [&](const Eigen::VectorXd& x) {
-      Eigen::VectorXd Q(n);
-      model.forces(s.q, x, t, Q);
-      return Q;
-    };
-    CHECK(vt::relativeError(K, -vt::jacobianFD(byPosition, s.q, 1e-7)) < 1e-6);
-    CHECK(vt::relativeError(C, -vt::jacobianFD(byVelocity, s.qp, 1e-6)) < 1e-6);
+    INFO("trial " << trial);
+    checkAgainstDifferences(model, s, t);
     // The fade is really acting: the same state without the limit has other forces on the wheels.
     Eigen::VectorXd limited(n), full(n);
     model.forces(s.q, s.qp, t, limited);
