@@ -313,12 +313,8 @@ bool isPositiveDefinite(const Eigen::MatrixXd& P, Eigen::MatrixXd& scratch) {
   const Eigen::Index n = P.rows();
   if (scratch.rows() != n || scratch.cols() != n) scratch.resize(n, n);
   if (n > kPlainCholeskyLimit) {
-    // LLT's pivot test (x ≤ 0) lets a NaN through: test the lower triangle first.
-    for (Eigen::Index j = 0; j < n; ++j)
-      if (!P.col(j).tail(n - j).allFinite()) return false;
     scratch = P;
-    Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(scratch);
-    return llt.info() == Eigen::Success;
+    return blockedCholeskyInPlace(scratch);
   }
   switch (n) {
     case 2: return choleskyAccepts<2>(P.data(), scratch.data(), n, n);

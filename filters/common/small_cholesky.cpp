@@ -22,13 +22,17 @@ void plainSolve(const Eigen::Ref<const Eigen::MatrixXd>& L, double* x) {
 
 }  // namespace
 
-bool choleskyInPlace(Eigen::Ref<Eigen::MatrixXd> S) {
-  if (S.rows() <= kPlainCholeskyRows) return choleskyAccepts<0>(S.data(), S.data(), S.rows(), S.outerStride());
+bool blockedCholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> S) {
   // LLT's pivot test (x ≤ 0) lets a NaN through: the lower triangle is tested first.
   for (Eigen::Index j = 0; j < S.cols(); ++j)
     if (!S.col(j).tail(S.rows() - j).allFinite()) return false;
   Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(S);
   return llt.info() == Eigen::Success;
+}
+
+bool choleskyInPlace(Eigen::Ref<Eigen::MatrixXd> S) {
+  if (S.rows() <= kPlainCholeskyRows) return choleskyAccepts<0>(S.data(), S.data(), S.rows(), S.outerStride());
+  return blockedCholeskyInPlace(S);
 }
 
 void choleskySolveInPlace(const Eigen::Ref<const Eigen::MatrixXd>& factor, Eigen::Ref<Eigen::MatrixXd> B) {

@@ -35,6 +35,11 @@ bool choleskyAccepts(const double* a, double* l, Eigen::Index runtimeSize, Eigen
   return true;
 }
 
+/// Eigen's blocked LLT of the lower triangle of the square S, in place, refusing a NaN or Inf
+/// there (LLT's own pivot test lets a NaN through): choleskyInPlace's path above
+/// kPlainCholeskyRows.
+bool blockedCholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> S);
+
 /// Overwrites the lower triangle of the square S with L (the strict upper triangle is left as
 /// it was). Returns false, with S partly overwritten, if S is not positive definite or a pivot
 /// is not finite (a NaN or Inf anywhere in the lower triangle reaches a pivot).

@@ -243,21 +243,14 @@ void VehicleModel::inputs(double t, VectorRef values) const {
   if (feedforward) values[3] = in.longitudinalAcceleration;
 }
 
-double VehicleModel::driveTorque(int k, double t) const {
-  if (isFront(k)) return 0.0;
-  return 0.5 * (maneuver_->at(t).driveTorque + parameters_.driveTorqueBias);
-}
-
-double VehicleModel::feedforwardTorque(int k, double t) const {
-  const double ax = maneuver_->at(t).longitudinalAcceleration;
-  return feedforwardTorque_[static_cast<std::size_t>(k)][ax >= 0.0 ? 0 : 1] * ax;
-}
-
-double VehicleModel::brakeTorque(int k, double t) const {
+VehicleModel::WheelTorques VehicleModel::wheelTorques(int k, const ManeuverInputs& in) const {
   const auto& p = parameters_;
-  const double pressure = maneuver_->at(t).brakePressure;
-  return p.brakePadFriction * pressure * p.brakePistonArea * p.brakeDiscRadius * 2.0 *
-         brakeScale_[static_cast<std::size_t>(k)];
+  const auto K = static_cast<std::size_t>(k);
+  WheelTorques out;
+  out.drive = isFront(k) ? 0.0 : 0.5 * (in.driveTorque + p.driveTorqueBias);
+  out.brake = p.brakePadFriction * in.brakePressure * p.brakePistonArea * p.brakeDiscRadius * 2.0 * brakeScale_[K];
+  out.feedforward = feedforwardTorque_[K][in.longitudinalAcceleration >= 0.0 ? 0 : 1] * in.longitudinalAcceleration;
+  return out;
 }
 
 void VehicleModel::setFeedforward() {
@@ -623,14 +616,15 @@ void VehicleModel::forces(ConstVectorRef q, ConstVectorRef qp, double t, VectorR
   Q.segment<3>(r0) -= drag * velocity.norm() * velocity;
   const auto constants = cornerConstants(p, *terrain_, tyres_, *contact_);
   const auto wq = v3(q, w), wd = v3(qp, w);
+  const ManeuverInputs in = maneuver_->at(t);
   for (int k = 0; k < 4; ++k) {
     const auto K = static_cast<std::size_t>(k);
+    const WheelTorques torque = wheelTorques(k, in);
     Q[centre(k) + 2] += p.wheelMass * p.gravity;
     Q[travel(k)] += preload_[K] - springRate_[K] * q[travel(k)] - damperRate_[K] * qp[travel(k)];
     const auto corner = detail::cornerForces<double>(constants[axleOf(k)], v3(q, centre(k)), v3(q, axis(k)), wq,
                                                      v3(qp, centre(k)), v3(qp, axis(k)), wd, qp[wheelAngle(k)],
-                                                     driveTorque(k, t), brakeTorque(k, t), feedforwardTorque(k, t),
-                                                     nullptr);
+                                                     torque.drive, torque.brake, torque.feedforward, nullptr);
     addQ(Q, centre(k), corner.onCentre);
     addQ(Q, axis(k), corner.onAxis);
     addQ(Q, w, corner.onZ);
@@ -658,14 +652,16 @@ void VehicleModel::addForceJacobians(ConstVectorRef q, ConstVectorRef qp, double
                          D::variable(x[index + 2], first + 2)};
   };
   const auto wq = variables(q, w, 6), wd = variables(qp, w, 15);
+  const ManeuverInputs in = maneuver_->at(t);
   for (int k = 0; k < 4; ++k) {
     const auto K = static_cast<std::size_t>(k);
+    const WheelTorques torque = wheelTorques(k, in);
     addK(travel(k), travel(k), springRate_[K]);
     addC(travel(k), travel(k), damperRate_[K]);
     const auto corner = detail::cornerForces<D>(constants[axleOf(k)], variables(q, centre(k), 0), variables(q, axis(k), 3), wq,
                                                 variables(qp, centre(k), 9), variables(qp, axis(k), 12), wd,
-                                                D::variable(qp[wheelAngle(k)], 18), driveTorque(k, t),
-                                                brakeTorque(k, t), feedforwardTorque(k, t), nullptr);
+                                                D::variable(qp[wheelAngle(k)], 18), torque.drive, torque.brake,
+                                                torque.feedforward, nullptr);
     const auto rows = cornerRows(k);
     const D* outputs[10] = {&corner.onCentre.x, &corner.onCentre.y, &corner.onCentre.z,
                             &corner.onAxis.x,   &corner.onAxis.y,   &corner.onAxis.z,

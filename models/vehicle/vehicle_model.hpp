@@ -247,9 +247,12 @@ private:
   void addMass(ConstVectorRef q, Add&& add) const;
   template <class AddK, class AddC>
   void addForceJacobians(ConstVectorRef q, ConstVectorRef qp, double t, AddK&& addK, AddC&& addC) const;
-  double driveTorque(int k, double t) const;        ///< N·m, the maneuver's drive torque on wheel k
-  double feedforwardTorque(int k, double t) const;  ///< N·m, the a_x feed-forward's torque on wheel k
-  double brakeTorque(int k, double t) const;
+  /// N·m on wheel k at the maneuver's inputs `in`: the drive torque (rear wheels), the brakes'
+  /// torque before its tanh of the spin, and the a_x feed-forward's torque.
+  struct WheelTorques {
+    double drive = 0.0, brake = 0.0, feedforward = 0.0;
+  };
+  WheelTorques wheelTorques(int k, const ManeuverInputs& in) const;
 
   VehicleParameters parameters_;
   std::shared_ptr<const Maneuver> maneuver_;

@@ -189,12 +189,21 @@ std::string runPlotScript(const std::string& csv, const std::string& png, const 
 
 std::string outputPlotScript(const std::string& csv, const std::string& png, const RunResult& run,
                              const std::vector<std::string>& outputs) {
-  std::vector<std::pair<std::string, int>> drawn;  // output and its truth column (1-based)
+  struct Drawn {
+    std::string name;
+    int truth;             // its truth column (1-based)
+    bool scaleByReference;  // a diverged run whose log has a reference for it within the run
+  };
+  std::vector<Drawn> drawn;
   for (const auto& name : outputs) {
     const auto it = std::find(run.outputNames.begin(), run.outputNames.end(), name);
     if (it == run.outputNames.end()) continue;
-    const int j = static_cast<int>(it - run.outputNames.begin());
-    drawn.emplace_back(name, 2 + kHistoryColumnsPerDof * static_cast<int>(run.dofNames.size()) + 3 * j);
+    const auto j = static_cast<std::size_t>(it - run.outputNames.begin());
+    // The uncorrected model runs the whole span: a finite RMSE of it means the reference has
+    // values there, which gnuplot's stats needs (it stops the script on a column of NaN only).
+    const bool referenced = j < run.outputsUncorrectedRmse.size() && std::isfinite(run.outputsUncorrectedRmse[j]);
+    drawn.push_back({name, 2 + kHistoryColumnsPerDof * static_cast<int>(run.dofNames.size()) + 3 * static_cast<int>(j),
+                     run.status == RunStatus::diverged && referenced});
   }
   if (drawn.empty()) return "";
   std::ostringstream s;
@@ -212,13 +221,12 @@ std::string outputPlotScript(const std::string& csv, const std::string& png, con
     << divergenceMarker(run);
   // A diverged run's axes follow the reference (its span on either side): the steps where the
   // estimate blew up would otherwise set the scale and flatten everything else.
-  const bool diverged = run.status == RunStatus::diverged;
-  for (const auto& [name, truth] : drawn) {
+  for (const auto& [name, truth, scaleByReference] : drawn) {
     const bool angle = name.size() > 4 && name.compare(name.size() - 4, 4, "_rad") == 0;
     const std::string k = angle ? "57.29577951308232*" : "";
     const std::string unit = outputLabel(name);
     const std::string e = std::to_string(truth + 1), sd = std::to_string(truth + 2), t = std::to_string(truth);
-    if (diverged)
+    if (scaleByReference)
       s << "stats " << gnuplotString(csv) << historyRows(run) << " using (" << k << "$" << t
         << ") name 'REFERENCE' nooutput\nSPAN = REFERENCE_max - REFERENCE_min\n"
         << "set yrange [REFERENCE_min - SPAN : REFERENCE_max + SPAN]\n";
@@ -228,7 +236,7 @@ std::string outputPlotScript(const std::string& csv, const std::string& png, con
       << historyRows(run) << " using 1:(" << k << "$" << e << ") with lines lw 1 lc rgb '#1f4fbf' title 'estimate', "
       << gnuplotString(csv) << historyRows(run) << " using 1:(" << k << "$" << t
       << ") with lines lw 1 lc rgb '#d62728' title 'measured'\n"
-      << (diverged ? "set yrange [-SPAN : SPAN]\n" : "")
+      << (scaleByReference ? "set yrange [-SPAN : SPAN]\n" : "")
       // Only where the log has a reference (the band is NaN elsewhere), so a reference that covers
       // a segment of the run is drawn at the segment's scale.
       << "set title " << gnuplotString(unit + ": estimation error and the filter's ±2σ, where the log has a value")
@@ -237,7 +245,7 @@ std::string outputPlotScript(const std::string& csv, const std::string& png, con
       << "$" << sd << "+0*$" << t << ") with filledcurves lc rgb '#4a90d9' title '±2σ of the filter', " << gnuplotString(csv)
       << historyRows(run) << " using 1:(" << k << "($" << e << "-$" << t
       << ")) with lines lw 1 lc rgb '#d62728' title 'estimate - measured'\n"
-      << (diverged ? "set autoscale y\n" : "");
+      << (scaleByReference ? "set autoscale y\n" : "");
   }
   s << "unset multiplot\n";
   return s.str();

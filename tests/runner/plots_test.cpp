@@ -1,6 +1,7 @@
 // Text from an experiment reaches gnuplot scripts only through runner::gnuplotString: no name
 // can end a line of the script and run a command of its own (docs/errors.md, "What mbobs
 // trusts").
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 
@@ -139,6 +140,7 @@ TEST_CASE("an outputs plot labels units, marks a divergence and scales a diverge
   run.dt = 0.005;
   run.status = mbobs::runner::RunStatus::diverged;
   run.divergedAtStep = 74992;
+  run.outputsUncorrectedRmse = {0.0117, 0.047};  // the log has references within the run
   const std::string script =
       mbobs::runner::outputPlotScript("h.csv", "p.png", run, {"sideslip_rad", "yaw_rate_rad_s"});
   INFO(script);
@@ -147,7 +149,15 @@ TEST_CASE("an outputs plot labels units, marks a divergence and scales a diverge
                            "set yrange [REFERENCE_min - SPAN : REFERENCE_max + SPAN]", "set yrange [-SPAN : SPAN]"})
     CHECK(contains(script, part));
   CHECK(contains(script, "using 1:(57.29577951308232*$13) with lines lw 1 lc rgb '#d62728' title 'measured'"));
+  // No reference within the run (NaN): no stats, which would stop gnuplot on a column of NaN.
+  run.outputsUncorrectedRmse = {std::nan(""), 0.047};
+  const std::string unreferenced =
+      mbobs::runner::outputPlotScript("h.csv", "p.png", run, {"sideslip_rad", "yaw_rate_rad_s"});
+  CHECK_FALSE(contains(unreferenced, "using (57.29577951308232*$13) name 'REFERENCE'"));
+  CHECK(contains(unreferenced, "name 'REFERENCE'"));  // the yaw rate's reference is there
+  CHECK(contains(unreferenced, "'diverged (step 74992)'"));
   run.status = mbobs::runner::RunStatus::ok;
+  run.outputsUncorrectedRmse = {0.0117, 0.047};
   const std::string ok = mbobs::runner::outputPlotScript("h.csv", "p.png", run, {"sideslip_rad", "yaw_rate_rad_s"});
   CHECK_FALSE(contains(ok, "T_DIVERGED"));
   CHECK_FALSE(contains(ok, "yrange"));

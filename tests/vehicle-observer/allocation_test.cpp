@@ -8,28 +8,29 @@
 #include "mbobs/runner/experiment.hpp"
 #include "mbobs/runner/grid.hpp"
 #include "mbobs/runner/instantiate.hpp"
+#include "car_park_scenario.hpp"
 #include "support/malloc_counter.hpp"
 
 namespace {
-// The first `duration` seconds of the drive of configs/<config>: the experiment (which the factory
-// refers to), the truth, the filter's model and the ground truth.
-struct ShortDrive {
-  mbobs::runner::Experiment e;
-  mbobs::runner::StudyFactory factory;
-  std::unique_ptr<mbobs::Model> truth, bad;
-  mbobs::GroundTruth g;
-  ShortDrive(const std::string& config, double duration)
-      : e(withDuration(mbobs::runner::readExperimentFile(std::string(MBOBS_TEST_SOURCE_DIR) + "/configs/" + config),
-                       duration)),
-        factory(e, false),
-        truth(factory.truthModel()),
-        bad(factory.filterModel(0)),
-        g(mbobs::simulateGroundTruth(*truth, *bad, e.duration, e.dt, e.truthFormulation)) {}
-  static mbobs::runner::Experiment withDuration(mbobs::runner::Experiment experiment, double duration) {
-    experiment.duration = duration;
-    return experiment;
-  }
-};
+// The first `duration` seconds of the drive of configs/<config>.
+mbobs::runner::Experiment shortDrive(const std::string& config, double duration) {
+  auto e = mbobs::runner::readExperimentFile(std::string(MBOBS_TEST_SOURCE_DIR) + "/configs/" + config);
+  e.duration = duration;
+  return e;
+}
+
+// The steps of `filter` of the experiment on sensor set `set`, the first included, allocate nothing.
+void checkStepsAllocateNothing(const mbobs::runner::Experiment& e, int filter, int set) {
+  const mbobs_test::CarParkScenario scenario(e, set);
+  auto f = scenario.factory->filter(filter);
+  f->initialize(scenario.factory->filterSetup(*scenario.model, scenario.sensors, filter, set));
+  // From the first step on: the workspaces, factorizations included, are sized by initialize().
+  mbobs_test::allocations = 0;
+  mbobs_test::counting = true;
+  for (const auto& reading : scenario.readings) f->step(reading);
+  mbobs_test::counting = false;
+  CHECK(mbobs_test::allocations.load() == 0);
+}
 }  // namespace
 
 TEST_CASE("vehicle observer: errorEKF's steps allocate nothing on either sensor set", "[vehicle][observer][allocation]") {
@@ -37,21 +38,10 @@ TEST_CASE("vehicle observer: errorEKF's steps allocate nothing on either sensor 
     WARN("allocation counting is disabled under AddressSanitizer");
     return;
   }
-  ShortDrive drive("vehicle-parking-lot.json", 0.5);
-  const auto& [e, factory, truth, bad, g] = drive;
-  for (int set = 0; set < 2; ++set) {
+  const auto e = shortDrive("vehicle-parking-lot.json", 0.5);
+  for (int set = 0; set < 2; ++set) {  // GPS at every 5th step
     INFO("sensor set " << e.sensorSets[static_cast<std::size_t>(set)].name);
-    const auto readings = mbobs::synthesizeMeasurements(
-        factory.sensors(*truth, set, mbobs::runner::StudyFactory::Side::truth), g, mbobs::runner::repetitionSeed(e.seed, 0));
-    const auto sensors = factory.sensors(*bad, set, mbobs::runner::StudyFactory::Side::filter);
-    auto filter = factory.filter(0);
-    filter->initialize(factory.filterSetup(*bad, sensors, 0, set));
-    // From the first step on: the workspaces, factorizations included, are sized by initialize().
-    mbobs_test::allocations = 0;
-    mbobs_test::counting = true;
-    for (std::size_t i = 0; i < readings.size(); ++i) filter->step(readings[i]);  // GPS at every 5th step
-    mbobs_test::counting = false;
-    CHECK(mbobs_test::allocations.load() == 0);
+    checkStepsAllocateNothing(e, 0, set);
   }
 }
 
@@ -62,24 +52,14 @@ TEST_CASE("vehicle observer: the steps of CEKF, SCKF, DIEKFpm and DEKFprojection
     return;
   }
   // Their entries of comparison-vehicle.json: b, ḃ, b̈ and M(q) live in workspaces sized once.
-  ShortDrive drive("comparison-vehicle.json", 0.2);
-  const auto& [e, factory, truth, bad, g] = drive;
+  const auto e = shortDrive("comparison-vehicle.json", 0.2);
   int checked = 0;
   for (std::size_t f = 0; f < e.filters.size(); ++f) {
     const auto& plugin = e.filters[f].plugin;
     if (plugin != "CEKF" && plugin != "SCKF" && plugin != "DIEKFpm" && plugin != "DEKFprojections") continue;
     for (int set = 0; set < 2; ++set) {
       INFO(e.filters[f].name << " on " << e.sensorSets[static_cast<std::size_t>(set)].name);
-      const auto readings = mbobs::synthesizeMeasurements(
-          factory.sensors(*truth, set, mbobs::runner::StudyFactory::Side::truth), g, mbobs::runner::repetitionSeed(e.seed, 0));
-      const auto sensors = factory.sensors(*bad, set, mbobs::runner::StudyFactory::Side::filter);
-      auto filter = factory.filter(static_cast<int>(f));
-      filter->initialize(factory.filterSetup(*bad, sensors, static_cast<int>(f), set));
-      mbobs_test::allocations = 0;
-      mbobs_test::counting = true;
-      for (std::size_t i = 0; i < readings.size(); ++i) filter->step(readings[i]);  // from the first step
-      mbobs_test::counting = false;
-      CHECK(mbobs_test::allocations.load() == 0);
+      checkStepsAllocateNothing(e, static_cast<int>(f), set);
       ++checked;
     }
   }
