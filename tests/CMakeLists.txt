@@ -31,7 +31,9 @@ foreach(area_dir ${test_areas})
     set_target_properties(test_${area} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
     set(MBOBS_TEST_TARGET test_${area})
     include(${area_dir}/link.cmake)
-    catch_discover_tests(test_${area} TEST_PREFIX "${area}: "
+    # --warn NoTests: a ctest entry whose name matches no test case fails instead of passing
+    # empty (a ';' in a test name splits it into two such entries).
+    catch_discover_tests(test_${area} TEST_PREFIX "${area}: " EXTRA_ARGS --warn NoTests
       PROPERTIES ENVIRONMENT "MBOBS_SOURCE_DIR=${PROJECT_SOURCE_DIR};MBOBS_BUILD_DIR=${PROJECT_BINARY_DIR}")
   endif()
 endforeach()

@@ -36,43 +36,57 @@ public:
   const GroundTruth& get(const RunSpec& spec) {
     const int slot = factory_.modelSlot(spec.filter);
     Entry& entry = entries_[static_cast<std::size_t>(spec.modelError) * slots_ + static_cast<std::size_t>(slot)];
-    std::call_once(entry.once, [&] {
-      try {
-        const auto& e = factory_.experiment();
-        const auto bad = factory_.filterModel(spec.modelError, spec.filter);
-        if (replay_ == nullptr) {
-          const auto truth = factory_.truthModel();
-          entry.value = simulateGroundTruth(*truth, *bad, e.duration, e.dt, e.truthFormulation);
-          return;
-        }
-        entry.value.dt = e.dt;
-        Kinematics kinematics(*bad);
-        const State initial = initialState(*bad, kinematics);
-        auto stepper = makeGroundTruthStepper(*bad, e.truthFormulation);
-        entry.value.uncorrected = simulate(*bad, *stepper, initial, e.duration, e.dt);
-        if (replay_->hasTruth) {
-          entry.value.truth = replay_->truth;
-        } else {  // nothing to score against: NaN, so no figure can pass for one
-          const auto& u = entry.value.uncorrected;
-          entry.value.truth.q = Eigen::MatrixXd::Constant(u.q.rows(), u.q.cols(), std::nan(""));
-          entry.value.truth.qp = entry.value.truth.q;
-          entry.value.truth.qpp = entry.value.truth.q;
-        }
-        entry.value.truth.t = entry.value.uncorrected.t;
-      } catch (...) {
-        entry.error = std::current_exception();
-      }
-    });
+    std::lock_guard lock(entry.mutex);
+    if (!entry.made) make(entry, spec);
     if (entry.error) std::rethrow_exception(entry.error);
     return entry.value;
   }
 
 private:
   struct Entry {
-    std::once_flag once;
+    std::mutex mutex;
+    bool made = false;
     GroundTruth value;
     std::exception_ptr error;
   };
+
+  /// Makes the entry of `spec`. An error is kept and given to every run that needs the entry,
+  /// but for a lack of memory: that leaves the entry unmade, for a run retried alone to make.
+  void make(Entry& entry, const RunSpec& spec) const {
+    try {
+      entry.value = groundTruth(spec);
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (...) {
+      entry.error = std::current_exception();
+    }
+    entry.made = true;
+  }
+
+  GroundTruth groundTruth(const RunSpec& spec) const {
+    const auto& e = factory_.experiment();
+    const auto bad = factory_.filterModel(spec.modelError, spec.filter);
+    if (replay_ == nullptr) {
+      const auto truth = factory_.truthModel();
+      return simulateGroundTruth(*truth, *bad, e.duration, e.dt, e.truthFormulation);
+    }
+    GroundTruth g;
+    g.dt = e.dt;
+    Kinematics kinematics(*bad);
+    const State initial = initialState(*bad, kinematics);
+    auto stepper = makeGroundTruthStepper(*bad, e.truthFormulation);
+    g.uncorrected = simulate(*bad, *stepper, initial, e.duration, e.dt);
+    if (replay_->hasTruth) {
+      g.truth = replay_->truth;
+    } else {  // nothing to score against: NaN, so no figure can pass for one
+      g.truth.q = Eigen::MatrixXd::Constant(g.uncorrected.q.rows(), g.uncorrected.q.cols(), std::nan(""));
+      g.truth.qp = g.truth.q;
+      g.truth.qpp = g.truth.q;
+    }
+    g.truth.t = g.uncorrected.t;
+    return g;
+  }
+
   const StudyFactory& factory_;
   const ReplayLog* replay_;
   std::size_t slots_;
@@ -227,6 +241,75 @@ bool sameFigures(const DofFigures& a, const DofFigures& b) {
          a.accelerationPerDof == b.accelerationPerDof;
 }
 
+/// Pass 1 of a study for one run: its accuracy figures (and cost, when timed inline) into `r`,
+/// or its failure. Returns true if it failed for want of memory.
+struct AccuracyRun {
+  const Experiment& e;
+  const StudyFactory& factory;
+  GroundTruthCache& cache;
+  const ReplayLog* log;
+  const StudyOptions& options;
+  bool scored, timedInline, concurrent;
+  int timingRepetitions;
+
+  bool operator()(RunResult& r) const {
+    try {
+      measure(r);
+      return false;
+    } catch (const std::exception& error) {
+      const bool outOfMemory = dynamic_cast<const std::bad_alloc*>(&error) != nullptr;
+      failed(r, outOfMemory ? "out of memory while running '" + r.filter + "' on '" + r.sensorSet + "' (" +
+                                  error.what() + ")"
+                            : error.what());
+      return outOfMemory;
+    } catch (...) {
+      failed(r, "an exception that is not a std::exception");
+      return false;
+    }
+  }
+
+private:
+  void measure(RunResult& r) const {
+    const bool history = options.wantsHistory && options.wantsHistory(r.spec);
+    const GroundTruth* groundTruth = nullptr;
+    OutputHistory outputHistory;
+    const auto result = execute(factory, cache, log, r.spec, timedInline ? timingRepetitions : 1, history,
+                                &groundTruth, &r, &outputHistory);
+    r.scored = scored;
+    if (scored) {
+      r.rmse = figures(result.filter);
+      r.uncorrectedRmse = figures(result.uncorrected);
+      r.neesMean = result.neesMean;
+    }
+    r.neesDimension = result.neesDimension;
+    if (std::isfinite(result.nisMean)) {
+      r.nisMean = result.nisMean;
+      r.nisChannels = result.nisChannelsMean;
+    }
+    r.health = result.health;
+    if (result.diverged) {
+      r.status = RunStatus::diverged;
+      r.divergedAtStep = static_cast<long long>(result.divergedAtStep);
+      r.message = result.message;
+    } else if (timedInline && options.timed) {
+      r.usPerStep = result.microsecondsPerStep;
+      r.realTimeFactor = result.realTimeFactor;
+      r.timingRepetitions = e.timingRepetitions;
+      r.timedConcurrently = concurrent;
+    }
+    if (history && options.onHistory) options.onHistory(r, *groundTruth, result, outputHistory);
+  }
+
+  static void failed(RunResult& r, const std::string& message) {
+    r.status = RunStatus::failed;
+    r.message = message;
+    r.rmse.reset();
+    r.uncorrectedRmse.reset();
+    r.neesMean.reset();
+    r.nisMean.reset();
+  }
+};
+
 }  // namespace
 
 struct StudySession::State {
@@ -277,54 +360,29 @@ StudyResult StudySession::run(const std::vector<RunSpec>& specs, const StudyOpti
     if (options.progress) options.progress(pass, finished, total, r);
   };
 
-  // Pass 1: accuracy (and cost, when timed inline).
+  // Pass 1: accuracy (and cost, when timed inline). A run that ran out of memory beside others
+  // may fit alone (the other runs' memory and the threads' stacks freed): it runs again after
+  // the pool, by itself, and only that second attempt counts.
+  const AccuracyRun accuracyRun{e, factory, cache, log, options, scored, timedInline, concurrent, timingRepetitions};
+  const auto accuracyPass = timedInline && options.timed ? "accuracy+timing" : "accuracy";
+  std::vector<char> retryAlone(specs.size(), 0);
   parallelFor(specs.size(), study.jobs, options.cancel, [&](std::size_t i) {
     RunResult& r = study.runs[i];
-    const bool history = options.wantsHistory && options.wantsHistory(r.spec);
-    try {
-      const GroundTruth* groundTruth = nullptr;
-      OutputHistory outputHistory;
-      const auto result = execute(factory, cache, log, r.spec, timedInline ? timingRepetitions : 1, history,
-                                  &groundTruth, &r, &outputHistory);
-      r.scored = scored;
-      if (scored) {
-        r.rmse = figures(result.filter);
-        r.uncorrectedRmse = figures(result.uncorrected);
-        r.neesMean = result.neesMean;
-      }
-      r.neesDimension = result.neesDimension;
-      if (std::isfinite(result.nisMean)) {
-        r.nisMean = result.nisMean;
-        r.nisChannels = result.nisChannelsMean;
-      }
-      r.health = result.health;
-      if (result.diverged) {
-        r.status = RunStatus::diverged;
-        r.divergedAtStep = static_cast<long long>(result.divergedAtStep);
-        r.message = result.message;
-      } else if (timedInline && options.timed) {
-        r.usPerStep = result.microsecondsPerStep;
-        r.realTimeFactor = result.realTimeFactor;
-        r.timingRepetitions = e.timingRepetitions;
-        r.timedConcurrently = concurrent;
-      }
-      if (history && options.onHistory) options.onHistory(r, *groundTruth, result, outputHistory);
-    } catch (const std::exception& error) {
-      r.status = RunStatus::failed;
-      r.message = dynamic_cast<const std::bad_alloc*>(&error) != nullptr
-                      ? "out of memory while running '" + r.filter + "' on '" + r.sensorSet + "' (" + error.what() + ")"
-                      : error.what();
-      r.rmse.reset();
-      r.uncorrectedRmse.reset();
-      r.neesMean.reset();
-      r.nisMean.reset();
-    } catch (...) {
-      r.status = RunStatus::failed;
-      r.message = "an exception that is not a std::exception";
+    if (accuracyRun(r) && study.jobs > 1) {
+      retryAlone[i] = 1;
+      return;
     }
     r.done = true;
-    report(timedInline && options.timed ? "accuracy+timing" : "accuracy", specs.size(), r);
+    report(accuracyPass, specs.size(), r);
   });
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    if (retryAlone[i] == 0 || (options.cancel != nullptr && options.cancel->load())) continue;
+    RunResult& r = study.runs[i];
+    r = labelled(e, factory, r.spec);
+    accuracyRun(r);
+    r.done = true;
+    report(accuracyPass, specs.size(), r);
+  }
 
   // Pass 2: cost, one run at a time, nothing else running.
   if (!timedInline) {

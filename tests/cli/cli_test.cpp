@@ -301,14 +301,14 @@ TEST_CASE("the --help output explains every option and exits 0", "[cli]") {
   CHECK(box.run("--version").exitCode == 0);
 }
 
-TEST_CASE("mbobs with no arguments prints the help; option and command typos get a did-you-mean", "[cli]") {
+TEST_CASE("mbobs with no arguments prints the help, option and command typos get a did-you-mean", "[cli]") {
   Sandbox box;
   const auto bare = box.run("");
   CHECK(bare.exitCode == 0);
   for (const char* word : {"simulate", "plugins", "schema", "--plugins", "Exit codes"}) CHECK(contains(bare.out, word));
   const auto option = box.run("simulate fourbar --duratoin 1");
   CHECK(option.exitCode == 2);
-  checkOneLineError(option, "'--duratoin'; did you mean '--duration'?");
+  checkOneLineError(option, "unexpected arguments '--duratoin', '1'; did you mean '--duration'?");
   const auto command = box.run("simulat fourbar");
   CHECK(command.exitCode == 2);
   checkOneLineError(command, "unknown command 'simulat'; did you mean 'simulate'?");

@@ -53,7 +53,7 @@ TEST_CASE("DEKFprojections: estimates stay on the constraints", "[filters][DEKFp
   CHECK(filter.health().nonConvergedIterations == 0);
 }
 
-TEST_CASE("DEKFprojections: steps without readings predict and project; the reference's failure on request",
+TEST_CASE("DEKFprojections: steps without readings predict and project, the reference's failure on request",
           "[filters][DEKFprojections]") {
   testing::Protocol protocol("fourbar", testing::kCouplerGyro, 10, 2.0);
   for (std::size_t i = 0; i < protocol.measurements.size(); ++i)

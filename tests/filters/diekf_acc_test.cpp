@@ -40,7 +40,7 @@ TEST_CASE("DIEKFacc reports its innovation and a NIS near the channel count", "[
   CHECK(filter.layout().acceleration.size() == 2);
 }
 
-TEST_CASE("DIEKFacc: without readings the model still drives the estimate; the reference only predicts",
+TEST_CASE("DIEKFacc: without readings the model still drives the estimate, the reference only predicts",
           "[filters][DIEKFacc]") {
   testing::Protocol protocol("fourbar", testing::kCouplerGyro, 10, 2.0);
   for (std::size_t i = 0; i < protocol.measurements.size(); ++i)

@@ -274,7 +274,7 @@ TEST_CASE("errors: excluded_dofs that are not DOFs of the model", "[runner][erro
   refused(errorEkfWith({{"excluded_dofs", {"theta"}}}), {kErrorEkfAt, "parameters/excluded_dofs: every DOF is excluded"});
 }
 
-TEST_CASE("errors: an errorEKF penalty that is not positive, or not for ALI3-P; a sparse_tangent out of its choices, or not for ALI3-P", "[runner][errors]") {
+TEST_CASE("errors: an errorEKF penalty that is not positive, or not for ALI3-P, a sparse_tangent out of its choices, or not for ALI3-P", "[runner][errors]") {
   refused(errorEkfWith({{"penalty", -1.0}}), {kErrorEkfAt, "parameters/penalty: expected a positive number, got -1"});
   refused(errorEkfWith({{"penalty", 1e10}, {"formulation", "matrixr"}}),
           {kErrorEkfAt, "parameters/penalty: expected no penalty with \"formulation\": \"matrixr\" (the penalty α is ALI3-P's), got one"});
@@ -508,7 +508,7 @@ TEST_CASE("errors: merge: a shard missing, given twice, foreign or incomplete", 
   CHECK_FALSE(fs::exists(box.work / "m"));
 }
 
-TEST_CASE("errors: control bytes of a name from the file are shown as \\xNN, never sent to the terminal",
+TEST_CASE("errors: control bytes of a name from the file are shown as hexadecimal escapes, never sent to the terminal",
           "[runner][errors]") {
   json study = smallStudy();
   study["filters"][0]["sensor_sets"] = {"gyro\x1b]0;pwned\x07\ttab"};

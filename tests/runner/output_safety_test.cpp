@@ -148,6 +148,7 @@ TEST_CASE("threads that cannot be created: the study runs on the threads it got"
   const auto r = runLimited(box, 600000, "run many.json --out out --jobs 64");
   if (!r) return;
   INFO(r->err);
+  INFO(r->out);
   CHECK(r->exitCode == 0);
   CHECK(readJson(box.work / "out/results.json")["runs"].size() == 400);
   CHECK(box.files() == std::vector<std::string>{"many.json", "out"});
@@ -190,7 +191,7 @@ TEST_CASE("errors: no space left for the results: exit code 2 and nothing left b
   CHECK(errLines[2] == "2 2");
 }
 
-TEST_CASE("SIGTERM and SIGHUP stop a study as Ctrl-C does; a second signal leaves nothing", "[runner]") {
+TEST_CASE("SIGTERM and SIGHUP stop a study as Ctrl-C does, a second signal leaves nothing", "[runner]") {
   Sandbox box;
   box.write("long.json", longStudy());
   for (const int signal : {SIGTERM, SIGHUP}) {

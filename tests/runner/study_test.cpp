@@ -342,6 +342,40 @@ TEST_CASE("a run whose plugin throws is recorded as failed, the others complete,
   CHECK(results["runs"][1]["status"] == "ok");
 }
 
+TEST_CASE("a run out of memory beside others runs again alone, out of memory alone, it is failed", "[runner]") {
+  Sandbox box;
+  json study = smallStudy();
+  study["repetitions"] = 1;
+  study["sensor_sets"].erase(1);
+  study["timing_repetitions"] = 1;
+  study["filters"] = json::parse(R"([
+      {"name": "tight", "plugin": "scripted-filter", "parameters": {"out_of_memory_beside_others": true}},
+      {"name": "also tight", "plugin": "scripted-filter", "parameters": {"out_of_memory_beside_others": true}}])");
+  box.write("tight.json", study);
+  const std::string plugins = "--plugins " + std::string(MBOBS_RUNNER_FIXTURE_DIR);
+  const auto parallel = box.run(plugins + " run tight.json --out parallel --jobs 2");
+  INFO(parallel.err);
+  CHECK(parallel.exitCode == 0);
+  const auto alone = box.run(plugins + " run tight.json --out alone --jobs 1");
+  CHECK(alone.exitCode == 0);
+  const json results = readJson(box.work / "parallel/results.json");
+  REQUIRE(results["runs"].size() == 2);
+  for (const auto& run : results["runs"]) CHECK(run["status"] == "ok");
+  CHECK(withoutTiming(results)["runs"] == withoutTiming(readJson(box.work / "alone/results.json"))["runs"]);
+
+  study["filters"][0] = json{{"plugin", "DEKF"}};
+  study["filters"][1]["parameters"] = json{{"out_of_memory_at_step", 3}};
+  box.write("short.json", study);
+  const auto r = box.run(plugins + " run short.json --out short --jobs 2");
+  CHECK(r.exitCode == 1);
+  const json failed = readJson(box.work / "short/results.json");
+  REQUIRE(failed["runs"].size() == 2);
+  CHECK(failed["runs"][0]["status"] == "ok");
+  CHECK(failed["runs"][1]["status"] == "failed");
+  CHECK(contains(failed["runs"][1]["message"], "out of memory while running 'also tight'"));
+  CHECK(failed["runs"][1]["rmse"].is_null());
+}
+
 TEST_CASE("validate accepts the shipped configs", "[runner]") {
   Sandbox box;
   for (const char* config : {"configs/comparison-fourbar.json", "configs/comparison-fivebar.json",

@@ -80,7 +80,7 @@ TEST_CASE("body_velocity: a body yawing at a known rate reads its vx, vy in its 
   CHECK(front.unit() == "m/s, m/s, m/s");
 }
 
-TEST_CASE("body_velocity: the plugin is the linked class; σ per channel; parameter errors name the key") {
+TEST_CASE("body_velocity: the plugin is the linked class, σ per channel, parameter errors name the key") {
   const FreeBody model;
   const json p = {{"attach", "chassis"}, {"channels", {"y", "x"}}, {"offset_m", {0.5, 0.0, 0.2}},
                   {"sigma_velocity_m_s", {0.02, 0.1}}, {"period_s", 0.02}};
