@@ -55,6 +55,157 @@ std::string defaultFolder(const std::string& name) {
   return "results/" + (out.empty() ? std::string("study") : out);
 }
 
+/// The per-run history CSVs: where each goes (runs/ if the experiment keeps them, otherwise
+/// .scratch/, for the plots alone) and which runs have one (written from the worker threads).
+class HistoryFiles {
+public:
+  explicit HistoryFiles(const Experiment& experiment) : experiment_(experiment) {}
+  std::string path(const RunSpec& spec) const {
+    return (experiment_.output.historyCsv ? "runs/" : ".scratch/") + runFileStem(experiment_, spec) + ".csv";
+  }
+  void written(int runIndex) {
+    std::lock_guard lock(mutex_);
+    written_.insert(runIndex);
+  }
+  /// After the runs (no thread writes any more).
+  bool has(int runIndex) const { return written_.count(runIndex) != 0; }
+
+private:
+  const Experiment& experiment_;
+  std::mutex mutex_;
+  std::set<int> written_;
+};
+
+void printStudyLine(const std::string& name, std::size_t runs, const Shard& shard, std::size_t gridRuns, int jobs,
+                    bool parallelTiming) {
+  std::printf("study '%s': %zu run%s", name.c_str(), runs, runs == 1 ? "" : "s");
+  if (!shard.whole()) std::printf(" (shard %s of a grid of %zu)", shard.text().c_str(), gridRuns);
+  std::printf(", %d job%s, cost timed %s\n", jobs, jobs == 1 ? "" : "s",
+              parallelTiming && jobs > 1 ? "in parallel (--parallel-timing)" : "one run at a time");
+  std::fflush(stdout);
+}
+
+/// Writes the gnuplot script `script` (if not empty) into .scratch as `stem.gp` and lists it.
+void addPlotScript(OutputFolder& folder, const std::string& stem, const std::string& script, RunResult* run,
+                   std::vector<std::string>& scripts, std::vector<RunResult*>& plotted) {
+  if (script.empty()) return;
+  folder.write(".scratch/" + stem + ".gp", script);
+  scripts.push_back((folder.staging() / ".scratch" / (stem + ".gp")).string());
+  plotted.push_back(run);
+}
+
+/// The plots of the first repetition of every run with a history: the run's own (its plotFile
+/// set where it was drawn), and beside it its outputs and its track where it has them. Returns
+/// the report's note on the plots that failed, "" if none did.
+std::string drawRunPlots(const Experiment& experiment, OutputFolder& folder, StudyResult& study,
+                         const HistoryFiles& histories, const std::string& gnuplot, int jobs) {
+  std::vector<std::string> scripts;
+  std::vector<RunResult*> plotted;  // nullptr: a plot drawn beside its run's, linked with it
+  std::vector<std::string> referenced;
+  for (const auto& [output, column] : experiment.log.outputTruth) referenced.push_back(output);
+  for (auto& run : study.runs) {
+    if (!histories.has(run.spec.index) || run.spec.repetition != 0) continue;
+    const std::string stem = runFileStem(experiment, run.spec);
+    const std::string history = histories.path(run.spec);
+    addPlotScript(folder, stem, runPlotScript(history, "plots/" + stem + ".png", run), &run, scripts, plotted);
+    addPlotScript(folder, stem + "-outputs",
+                  outputPlotScript(history, "plots/" + stem + "-outputs.png", run, referenced), nullptr, scripts,
+                  plotted);
+    addPlotScript(folder, stem + "-track", trackPlotScript(history, "plots/" + stem + "-track.png", run), nullptr,
+                  scripts, plotted);
+  }
+  std::error_code ec;
+  fs::create_directories(folder.staging() / "plots", ec);
+  const auto errors = renderPlots(gnuplot, scripts, folder.staging().string(), jobs);
+  std::size_t failures = 0;
+  std::string first;
+  for (std::size_t i = 0; i < errors.size(); ++i) {
+    if (!errors[i].empty()) {
+      if (failures++ == 0) first = errors[i];
+    } else if (plotted[i] != nullptr) {
+      plotted[i]->plotFile = "plots/" + runFileStem(experiment, plotted[i]->spec) + ".png";
+    }
+  }
+  return failures == 0 ? "" : std::to_string(failures) + " per-run plot(s) failed: " + first;
+}
+
+struct RunCounts {
+  std::size_t done = 0, failed = 0, diverged = 0;
+};
+
+RunCounts countRuns(const StudyResult& study) {
+  RunCounts c;
+  for (const auto& run : study.runs) {
+    c.done += run.done;
+    c.failed += run.done && run.status == RunStatus::failed;
+    c.diverged += run.done && run.status == RunStatus::diverged;
+  }
+  return c;
+}
+
+/// What the study's files say about how it ran, besides the runs themselves.
+struct StudyFacts {
+  const Experiment& experiment;
+  const ValidationSummary& objects;
+  const RunOptions& options;
+  Shard shard;
+  std::size_t gridRuns = 0;
+  bool complete = false;
+  std::string startedUtc;
+};
+
+void writeResults(OutputFolder& folder, const StudyFacts& f, const StudyResult& study, ReportContext context,
+                  std::size_t runsHere, const std::string& gnuplot, int jobs) {
+  ResultsHeader header;
+  header.experiment = f.experiment.name;
+  header.complete = f.complete;
+  header.shard = f.shard;
+  header.gridRuns = f.gridRuns;
+  context.complete = f.complete;
+  context.shard = f.shard;
+  context.gridRuns = f.gridRuns;
+  context.timing = study.timingMode;
+  context.jobs = study.jobs;
+  context.cpu = cpuModel();
+  context.referenceTuning = f.options.referenceTuning;
+  ManifestInput manifest;
+  manifest.experiment = &f.experiment;
+  manifest.objects = &f.objects;
+  manifest.command = commandLine();
+  manifest.referenceTuning = f.options.referenceTuning;
+  manifest.shard = f.shard;
+  manifest.gridRuns = f.gridRuns;
+  manifest.runsHere = runsHere;
+  manifest.complete = f.complete;
+  manifest.jobs = study.jobs;
+  manifest.timing = study.timingMode;
+  manifest.wallSeconds = study.wallSeconds;
+  manifest.startedUtc = f.startedUtc;
+  writeStudyFiles(folder, f.experiment, study.runs, header, context, buildManifest(manifest), gnuplot, jobs);
+}
+
+/// The closing lines on stdout (and stderr, after a signal); returns the exit code.
+int printSummary(const std::string& name, const std::string& where, const StudyResult& study, std::size_t runs,
+                 bool complete, bool plots, bool stoppedRuns, bool signalled, int signal) {
+  const RunCounts c = countRuns(study);
+  std::printf("%s: %zu of %zu runs in %.1f s: %zu ok, %zu diverged, %zu failed%s\n", name.c_str(), c.done, runs,
+              study.wallSeconds, c.done - c.failed - c.diverged, c.diverged, c.failed, complete ? "" : " (INCOMPLETE)");
+  std::printf("  report    %s/report.md\n  results   %s/results.json, %s/results.csv\n  manifest  %s/manifest.json\n",
+              where.c_str(), where.c_str(), where.c_str(), where.c_str());
+  if (plots) std::printf("  plots     %s/plots/\n", where.c_str());
+  if (stoppedRuns) {
+    std::fprintf(stderr, "mbobs: interrupted: wrote the %zu runs that finished to %s, marked incomplete\n", c.done,
+                 where.c_str());
+    return kExitSignalBase + signal;
+  }
+  if (signalled) {
+    std::fprintf(stderr, "mbobs: interrupted after the runs: the results in %s are complete%s\n", where.c_str(),
+                 plots ? " (some plots may be missing)" : "");
+    return kExitSignalBase + signal;
+  }
+  return c.failed > 0 ? kExitRunFailed : kExitOk;
+}
+
 int runExperiment(const RunOptions& o) {
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (o.jobs < 0) throw InputError("--jobs: expected a positive number of threads (0 or none: all cores)");
@@ -74,22 +225,11 @@ int runExperiment(const RunOptions& o) {
   OutputFolder folder(target, o.force);
   const StagingGuard staged(folder.staging());
   const std::string started = utcNow();
-
   const std::string gnuplot = experiment.output.plots ? findGnuplot() : "";
   const bool runPlots = !gnuplot.empty();
-  const auto& staging = folder.staging();
-  std::mutex historyMutex;
-  std::set<int> histories;  // run indices whose history was written
-  const auto historyPath = [&](const RunSpec& spec) {
-    return (experiment.output.historyCsv ? "runs/" : ".scratch/") + runFileStem(experiment, spec) + ".csv";
-  };
-
+  HistoryFiles histories(experiment);
   const std::string name = escapeControlBytes(experiment.name);  // printed: no terminal escapes from the file
-  std::printf("study '%s': %zu run%s", name.c_str(), specs.size(), specs.size() == 1 ? "" : "s");
-  if (!shard.whole()) std::printf(" (shard %s of a grid of %zu)", shard.text().c_str(), grid.size());
-  std::printf(", %d job%s, cost timed %s\n", jobs, jobs == 1 ? "" : "s",
-              o.parallelTiming && jobs > 1 ? "in parallel (--parallel-timing)" : "one run at a time");
-  std::fflush(stdout);
+  printStudyLine(name, specs.size(), shard, grid.size(), jobs, o.parallelTiming);
 
   Progress progress(stdout, ::isatty(STDOUT_FILENO) != 0);
   StudyOptions options;
@@ -103,9 +243,8 @@ int runExperiment(const RunOptions& o) {
   const double historyClock = experiment.log.enabled ? experiment.log.timeOrigin : 0.0;
   options.onHistory = [&](const RunResult& run, const GroundTruth& truth, const EstimationResult& estimate,
                           const OutputHistory& outputs) {
-    folder.write(historyPath(run.spec), historyCsv(run, truth, estimate, outputs, historyClock));
-    std::lock_guard lock(historyMutex);
-    histories.insert(run.spec.index);
+    folder.write(histories.path(run.spec), historyCsv(run, truth, estimate, outputs, historyClock));
+    histories.written(run.spec.index);
   };
   options.progress = [&](const std::string& pass, std::size_t done, std::size_t total, const RunResult& run) {
     progress.update(pass, done, total, run);
@@ -117,111 +256,24 @@ int runExperiment(const RunOptions& o) {
   const bool stopped = interrupted.load();
 
   ReportContext context;
-  for (auto& run : study.runs) {
-    if (!histories.count(run.spec.index)) continue;
-    if (experiment.output.historyCsv) run.historyFile = historyPath(run.spec);
-  }
+  if (experiment.output.historyCsv)
+    for (auto& run : study.runs)
+      if (histories.has(run.spec.index)) run.historyFile = histories.path(run.spec);
   if (runPlots && !stopped) {
-    std::vector<std::string> scripts;
-    std::vector<RunResult*> plotted;
-    for (auto& run : study.runs) {
-      if (!histories.count(run.spec.index) || run.spec.repetition != 0) continue;
-      const std::string stem = runFileStem(experiment, run.spec);
-      folder.write(".scratch/" + stem + ".gp", runPlotScript(historyPath(run.spec), "plots/" + stem + ".png", run));
-      scripts.push_back((staging / ".scratch" / (stem + ".gp")).string());
-      plotted.push_back(&run);
-      std::vector<std::string> referenced;
-      for (const auto& [output, column] : experiment.log.outputTruth) referenced.push_back(output);
-      const std::string outputs =
-          outputPlotScript(historyPath(run.spec), "plots/" + stem + "-outputs.png", run, referenced);
-      if (!outputs.empty()) {
-        folder.write(".scratch/" + stem + "-outputs.gp", outputs);
-        scripts.push_back((staging / ".scratch" / (stem + "-outputs.gp")).string());
-        plotted.push_back(nullptr);  // drawn beside the run's plot, linked from the report with it
-      }
-      const std::string track = trackPlotScript(historyPath(run.spec), "plots/" + stem + "-track.png", run);
-      if (!track.empty()) {
-        folder.write(".scratch/" + stem + "-track.gp", track);
-        scripts.push_back((staging / ".scratch" / (stem + "-track.gp")).string());
-        plotted.push_back(nullptr);  // drawn beside the run's plot, linked from the report with it
-      }
-    }
-    std::error_code ec;
-    fs::create_directories(staging / "plots", ec);
-    const auto errors = renderPlots(gnuplot, scripts, staging.string(), jobs);
-    std::size_t failures = 0;
-    std::string first;
-    for (std::size_t i = 0; i < errors.size(); ++i) {
-      if (plotted[i] == nullptr) {
-        if (!errors[i].empty() && failures++ == 0) first = errors[i];
-        continue;
-      }
-      if (errors[i].empty()) plotted[i]->plotFile = "plots/" + runFileStem(experiment, plotted[i]->spec) + ".png";
-      else if (failures++ == 0) first = errors[i];
-    }
-    if (failures > 0) context.plotNotes.push_back(std::to_string(failures) + " per-run plot(s) failed: " + first);
+    const std::string note = drawRunPlots(experiment, folder, study, histories, gnuplot, jobs);
+    if (!note.empty()) context.plotNotes.push_back(note);
   } else if (runPlots) {
     context.plotNotes.push_back("No per-run plots: the study was interrupted.");
   }
-  {
-    std::error_code ec;
-    fs::remove_all(staging / ".scratch", ec);
-  }
+  std::error_code ec;
+  fs::remove_all(folder.staging() / ".scratch", ec);
 
   const bool complete = study.complete && !stopped;
-  ResultsHeader header;
-  header.experiment = experiment.name;
-  header.complete = complete;
-  header.shard = shard;
-  header.gridRuns = grid.size();
-  context.complete = complete;
-  context.shard = shard;
-  context.gridRuns = grid.size();
-  context.timing = study.timingMode;
-  context.jobs = study.jobs;
-  context.cpu = cpuModel();
-  context.referenceTuning = o.referenceTuning;
-
-  ManifestInput manifest;
-  manifest.experiment = &experiment;
-  manifest.objects = &objects;
-  manifest.command = commandLine();
-  manifest.referenceTuning = o.referenceTuning;
-  manifest.shard = shard;
-  manifest.gridRuns = grid.size();
-  std::size_t done = 0, failed = 0, diverged = 0;
-  for (const auto& run : study.runs) {
-    done += run.done;
-    failed += run.done && run.status == RunStatus::failed;
-    diverged += run.done && run.status == RunStatus::diverged;
-  }
-  manifest.runsHere = done;
-  manifest.complete = complete;
-  manifest.jobs = study.jobs;
-  manifest.timing = study.timingMode;
-  manifest.wallSeconds = study.wallSeconds;
-  manifest.startedUtc = started;
-  writeStudyFiles(folder, experiment, study.runs, header, context, buildManifest(manifest), gnuplot, jobs);
+  const StudyFacts facts{experiment, objects, o, shard, grid.size(), complete, started};
+  writeResults(folder, facts, study, context, countRuns(study).done, gnuplot, jobs);
   folder.commit();
-
-  const std::string where = folder.target().string();
-  std::printf("%s: %zu of %zu runs in %.1f s: %zu ok, %zu diverged, %zu failed%s\n", name.c_str(), done,
-              specs.size(), study.wallSeconds, done - failed - diverged, diverged, failed,
-              complete ? "" : " (INCOMPLETE)");
-  std::printf("  report    %s/report.md\n  results   %s/results.json, %s/results.csv\n  manifest  %s/manifest.json\n",
-              where.c_str(), where.c_str(), where.c_str(), where.c_str());
-  if (runPlots) std::printf("  plots     %s/plots/\n", where.c_str());
-  if (stopped) {
-    std::fprintf(stderr, "mbobs: interrupted: wrote the %zu runs that finished to %s, marked incomplete\n", done,
-                 where.c_str());
-    return kExitSignalBase + signals.signal();
-  }
-  if (interrupted.load()) {
-    std::fprintf(stderr, "mbobs: interrupted after the runs: the results in %s are complete%s\n", where.c_str(),
-                 runPlots ? " (some plots may be missing)" : "");
-    return kExitSignalBase + signals.signal();
-  }
-  return failed > 0 ? kExitRunFailed : kExitOk;
+  return printSummary(name, folder.target().string(), study, specs.size(), complete, runPlots, stopped,
+                      interrupted.load(), signals.signal());
 }
 
 }  // namespace

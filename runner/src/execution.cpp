@@ -236,14 +236,27 @@ void parallelFor(std::size_t count, int jobs, const std::atomic<bool>* cancel,
   for (auto& thread : pool) thread.join();
 }
 
+bool cancelled(const StudyOptions& options) { return options.cancel != nullptr && options.cancel->load(); }
+
+/// A study is complete when every run is done and, if timed, every ok run has its cost.
+void markIncomplete(StudyResult& study, bool timed) {
+  for (auto& r : study.runs) {
+    if (!r.done) {
+      study.complete = false;
+    } else if (timed && r.status == RunStatus::ok && !r.usPerStep) {
+      study.complete = false;
+      if (r.message.empty()) r.message = "not timed: the study was interrupted";
+    }
+  }
+}
+
 bool sameFigures(const DofFigures& a, const DofFigures& b) {
   return a.positionPerDof == b.positionPerDof && a.velocityPerDof == b.velocityPerDof &&
          a.accelerationPerDof == b.accelerationPerDof;
 }
 
-/// Pass 1 of a study for one run: its accuracy figures (and cost, when timed inline) into `r`,
-/// or its failure. Returns true if it failed for want of memory.
-struct AccuracyRun {
+/// The two passes of a study for one run, on the session's shared objects.
+struct RunPasses {
   const Experiment& e;
   const StudyFactory& factory;
   GroundTruthCache& cache;
@@ -252,7 +265,9 @@ struct AccuracyRun {
   bool scored, timedInline, concurrent;
   int timingRepetitions;
 
-  bool operator()(RunResult& r) const {
+  /// Pass 1: the run's accuracy figures (and cost, when timed inline) into `r`, or its failure.
+  /// Returns true if it failed for want of memory.
+  bool accuracy(RunResult& r) const {
     try {
       measure(r);
       return false;
@@ -265,6 +280,21 @@ struct AccuracyRun {
     } catch (...) {
       failed(r, "an exception that is not a std::exception");
       return false;
+    }
+  }
+
+  /// Pass 2: the cost of an ok run, run again with nothing else running; a timing pass that
+  /// fails or gives other figures leaves a warning.
+  void cost(RunResult& r) const {
+    try {
+      const auto result = execute(factory, cache, log, r.spec, e.timingRepetitions, false, nullptr, nullptr);
+      r.usPerStep = result.microsecondsPerStep;
+      r.realTimeFactor = result.realTimeFactor;
+      r.timingRepetitions = e.timingRepetitions;
+      if (result.diverged || (r.rmse && !sameFigures(figures(result.filter), *r.rmse)))
+        r.message = "warning: the timing pass gave other figures than the accuracy pass (not deterministic)";
+    } catch (const std::exception& error) {
+      r.message = std::string("warning: the timing pass failed: ") + error.what();
     }
   }
 
@@ -363,12 +393,12 @@ StudyResult StudySession::run(const std::vector<RunSpec>& specs, const StudyOpti
   // Pass 1: accuracy (and cost, when timed inline). A run that ran out of memory beside others
   // may fit alone (the other runs' memory and the threads' stacks freed): it runs again after
   // the pool, by itself, and only that second attempt counts.
-  const AccuracyRun accuracyRun{e, factory, cache, log, options, scored, timedInline, concurrent, timingRepetitions};
+  const RunPasses passes{e, factory, cache, log, options, scored, timedInline, concurrent, timingRepetitions};
   const auto accuracyPass = timedInline && options.timed ? "accuracy+timing" : "accuracy";
   std::vector<char> retryAlone(specs.size(), 0);
   parallelFor(specs.size(), study.jobs, options.cancel, [&](std::size_t i) {
     RunResult& r = study.runs[i];
-    if (accuracyRun(r) && study.jobs > 1) {
+    if (passes.accuracy(r) && study.jobs > 1) {
       retryAlone[i] = 1;
       return;
     }
@@ -376,10 +406,10 @@ StudyResult StudySession::run(const std::vector<RunSpec>& specs, const StudyOpti
     report(accuracyPass, specs.size(), r);
   });
   for (std::size_t i = 0; i < specs.size(); ++i) {
-    if (retryAlone[i] == 0 || (options.cancel != nullptr && options.cancel->load())) continue;
+    if (retryAlone[i] == 0 || cancelled(options)) continue;
     RunResult& r = study.runs[i];
     r = labelled(e, factory, r.spec);
-    accuracyRun(r);
+    passes.accuracy(r);
     r.done = true;
     report(accuracyPass, specs.size(), r);
   }
@@ -391,29 +421,12 @@ StudyResult StudySession::run(const std::vector<RunSpec>& specs, const StudyOpti
       if (study.runs[i].done && study.runs[i].status == RunStatus::ok) toTime.push_back(i);
     finished = 0;
     for (const std::size_t i : toTime) {
-      if (options.cancel != nullptr && options.cancel->load()) break;
-      RunResult& r = study.runs[i];
-      try {
-        const auto result = execute(factory, cache, log, r.spec, e.timingRepetitions, false, nullptr, nullptr);
-        r.usPerStep = result.microsecondsPerStep;
-        r.realTimeFactor = result.realTimeFactor;
-        r.timingRepetitions = e.timingRepetitions;
-        if (result.diverged || (r.rmse && !sameFigures(figures(result.filter), *r.rmse)))
-          r.message = "warning: the timing pass gave other figures than the accuracy pass (not deterministic)";
-      } catch (const std::exception& error) {
-        r.message = std::string("warning: the timing pass failed: ") + error.what();
-      }
-      report("timing", toTime.size(), r);
+      if (cancelled(options)) break;
+      passes.cost(study.runs[i]);
+      report("timing", toTime.size(), study.runs[i]);
     }
   }
-
-  for (auto& r : study.runs) {
-    if (!r.done) study.complete = false;
-    else if (options.timed && r.status == RunStatus::ok && !r.usPerStep) {
-      study.complete = false;
-      if (r.message.empty()) r.message = "not timed: the study was interrupted";
-    }
-  }
+  markIncomplete(study, options.timed);
   study.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return study;
 }

@@ -398,20 +398,8 @@ void checkGridSize(const Experiment& e, const Where& root) {
                                    " runs (model errors x sensor sets x filters x repetitions), got more");
 }
 
-}  // namespace
-
-Experiment parseExperiment(const json& document, const std::string& file) {
-  const Where root{file, ""};
-  if (!document.is_object())
-    throw InputError(file + ": expected a JSON object at the top level, got " + describe(document));
-  checkKeys(document, root,
-            {"name", "note", "model", "model_errors", "sensor_sets", "filters", "dt", "duration",
-             "repetitions", "seed", "timing_repetitions", "truth_formulation", "output", "log"});
-  Experiment e;
-  e.file = file;
-  e.name = readString(require(document, root, "name", "the study's name"), root.child("name"));
-  e.note = optionalString(document, root, "note");
-
+/// "model": the plugin, its parameters (and the true model's), and the experiment's folder.
+void readModelSection(const json& document, const Where& root, Experiment& e) {
   const Where modelAt = root.child("model");
   const json& model = require(document, root, "model", "{\"plugin\": ..., \"parameters\": {...}}");
   requireObject(model, modelAt, "{\"plugin\": ..., \"parameters\": {...}}");
@@ -420,15 +408,18 @@ Experiment parseExperiment(const json& document, const std::string& file) {
                              modelAt.child("plugin"));
   {
     std::error_code ec;
-    std::filesystem::path absolute = std::filesystem::absolute(std::filesystem::path(file), ec);
-    if (ec) absolute = std::filesystem::path(file);
+    std::filesystem::path absolute = std::filesystem::absolute(std::filesystem::path(e.file), ec);
+    if (ec) absolute = std::filesystem::path(e.file);
     e.directory = absolute.lexically_normal().parent_path().string();
   }
   e.modelParameters = readModelParameters(model, modelAt, e.directory);
   if (const json* truth = find(model, "truth_parameters"))
     e.modelTruthParameters = requireObject(*truth, modelAt.child("truth_parameters"),
                                            "an object of model parameters for the true model");
+}
 
+/// "dt", "duration", "repetitions", "timing_repetitions", "truth_formulation" and "seed".
+void readSteps(const json& document, const Where& root, Experiment& e) {
   const Where dtAt = root.child("dt");
   const json& dt = require(document, root, "dt", "the filter step in seconds");
   e.dt = readNumber(dt, dtAt, "a positive number of seconds");
@@ -460,7 +451,10 @@ Experiment parseExperiment(const json& document, const std::string& file) {
   if (const json* seed = find(document, "seed")) {
     e.seed = readSeed(*seed, root.child("seed"));
   }
+}
 
+/// "model_errors": one entry or an array of them, named apart; the toolbox demo's by default.
+void readModelErrors(const json& document, const Where& root, Experiment& e) {
   if (const json* errors = find(document, "model_errors")) {
     const Where at = root.child("model_errors");
     if (errors->is_array()) {
@@ -472,8 +466,8 @@ Experiment parseExperiment(const json& document, const std::string& file) {
     std::set<std::string> names;
     for (const auto& m : e.modelErrors)
       if (!names.insert(m.name).second)
-        Where{file, m.path}.fail("two model-error entries are called \"" + m.name +
-                                 "\"; give them different \"name\"s");
+        Where{root.file, m.path}.fail("two model-error entries are called \"" + m.name +
+                                      "\"; give them different \"name\"s");
   } else {
     ModelErrorEntry demo;  // the toolbox demo's errors (mbeModelErrorDef)
     demo.errors.kinds = {ModelErrors::Kind::gravity, ModelErrors::Kind::initialPosition};
@@ -481,11 +475,14 @@ Experiment parseExperiment(const json& document, const std::string& file) {
     demo.path = "/model_errors";
     e.modelErrors.push_back(demo);
   }
+}
 
+/// "sensor_sets", named apart; returns their names.
+std::vector<std::string> readSensorSets(const json& document, const Where& root, Experiment& e) {
+  std::vector<std::string> setNames;
   const Where setsAt = root.child("sensor_sets");
   const json& sets = require(document, root, "sensor_sets", "a non-empty array of sensor sets");
   requireArray(sets, setsAt, "a non-empty array of sensor sets", true);
-  std::vector<std::string> setNames;
   for (std::size_t i = 0; i < sets.size(); ++i) {
     e.sensorSets.push_back(readSensorSet(sets[i], setsAt.child(i), e.dt));
     const auto& name = e.sensorSets.back().name;
@@ -493,7 +490,11 @@ Experiment parseExperiment(const json& document, const std::string& file) {
       setsAt.child(i).child("name").fail("expected a name no other sensor set has, got \"" + name + "\"");
     setNames.push_back(name);
   }
+  return setNames;
+}
 
+/// "filters", named apart, each on sensor sets of `setNames`.
+void readFilters(const json& document, const Where& root, const std::vector<std::string>& setNames, Experiment& e) {
   const Where filtersAt = root.child("filters");
   const json& filters = require(document, root, "filters", "a non-empty array of filters");
   requireArray(filters, filtersAt, "a non-empty array of filters", true);
@@ -504,7 +505,10 @@ Experiment parseExperiment(const json& document, const std::string& file) {
       filtersAt.child(i).fail("expected a filter \"name\" no other filter has, got \"" +
                               e.filters.back().name + "\" (give each entry of the same plugin its own \"name\")");
   }
+}
 
+/// "log": a recorded log replayed instead of simulated readings (one repetition).
+void readLog(const json& document, const Where& root, Experiment& e) {
   if (const json* log = find(document, "log")) {
     const Where at = root.child("log");
     requireObject(*log, at, "an object {\"file\": ..., \"truth\": true|false}");
@@ -522,14 +526,19 @@ Experiment parseExperiment(const json& document, const std::string& file) {
       root.child("repetitions").fail("expected 1 with a \"log\" (a log holds one realisation of the readings), got " +
                                      std::to_string(e.repetitions));
   }
+}
 
+/// A filter model of its own only where no DOF truth scores it.
+void checkFilterModels(const Where& root, const Experiment& e) {
   for (const auto& filter : e.filters)
     if (!filter.modelPlugin.empty() && (!e.log.enabled || e.log.truth))
-      Where{file, filter.path + "/model"}.fail(
+      Where{root.file, filter.path + "/model"}.fail(
           "expected a filter model of its own only with a \"log\" without DOF truth (\"truth\": false; its runs "
           "are scored by the model outputs of \"output_truth\"): its DOFs are not the true model's");
+}
 
-  // "${experiment_dir}" in the plugins' string parameters: files named next to the experiment.
+/// "${experiment_dir}" in the plugins' string parameters: files named next to the experiment.
+void substituteExperimentDirectory(Experiment& e) {
   substituteDirectory(e.modelParameters, e.directory);
   substituteDirectory(e.modelTruthParameters, e.directory);
   for (auto& set : e.sensorSets)
@@ -542,7 +551,10 @@ Experiment parseExperiment(const json& document, const std::string& file) {
     substituteDirectory(filter.modelParameters, e.directory);
     for (auto& o : filter.overrides) substituteDirectory(o.parameters, e.directory);
   }
+}
 
+/// "output": plots and history CSVs.
+void readOutput(const json& document, const Where& root, Experiment& e) {
   if (const json* output = find(document, "output")) {
     const Where at = root.child("output");
     requireObject(*output, at, "an object {\"plots\": ..., \"history_csv\": ...}");
@@ -550,6 +562,30 @@ Experiment parseExperiment(const json& document, const std::string& file) {
     e.output.plots = optionalBoolean(*output, at, "plots", e.output.plots);
     e.output.historyCsv = optionalBoolean(*output, at, "history_csv", e.output.historyCsv);
   }
+}
+
+}  // namespace
+
+Experiment parseExperiment(const json& document, const std::string& file) {
+  const Where root{file, ""};
+  if (!document.is_object())
+    throw InputError(file + ": expected a JSON object at the top level, got " + describe(document));
+  checkKeys(document, root,
+            {"name", "note", "model", "model_errors", "sensor_sets", "filters", "dt", "duration",
+             "repetitions", "seed", "timing_repetitions", "truth_formulation", "output", "log"});
+  Experiment e;
+  e.file = file;
+  e.name = readString(require(document, root, "name", "the study's name"), root.child("name"));
+  e.note = optionalString(document, root, "note");
+  readModelSection(document, root, e);
+  readSteps(document, root, e);
+  readModelErrors(document, root, e);
+  const std::vector<std::string> setNames = readSensorSets(document, root, e);
+  readFilters(document, root, setNames, e);
+  readLog(document, root, e);
+  checkFilterModels(root, e);
+  substituteExperimentDirectory(e);
+  readOutput(document, root, e);
   checkGridSize(e, root);
   return e;
 }
