@@ -73,6 +73,19 @@ void Cekf::initialize(const FilterSetup& setup) {
   G_.assign(static_cast<std::size_t>(f), Eigen::MatrixXd::Zero(n, n));
   M_.resize(n, n);
   model_->massMatrix(state_.q, M_);
+  Qc_ = Eigen::MatrixXd::Zero(2 * f, 2 * f);
+  Qc_.diagonal().head(f).setConstant(noise.transitionNoiseZp);
+  Qc_.diagonal().tail(f).setConstant(noise.transitionNoiseZpp);
+  P_ = Eigen::MatrixXd::Zero(2 * f, 2 * f);
+  P_.diagonal().head(f).setConstant(noise.initVarZ);
+  P_.diagonal().tail(f).setConstant(noise.initVarZp);
+  variance_ = setup.measurementStd.array().square();
+  sizeWorkspace(n, m, f, p);
+  available_ = 0;
+  lastIterations_ = 0;
+}
+
+void Cekf::sizeWorkspace(int n, int m, int f, int p) {
   Kf_.resize(n, n);
   Cf_.resize(n, n);
   Rdot_.resize(n, f);
@@ -84,12 +97,6 @@ void Cekf::initialize(const FilterSetup& setup) {
   rhs_ff_.resize(f, f);
   sol_ff_.resize(f, f);
   F_ = Eigen::MatrixXd::Zero(2 * f, 2 * f);
-  Qc_ = Eigen::MatrixXd::Zero(2 * f, 2 * f);
-  Qc_.diagonal().head(f).setConstant(noise.transitionNoiseZp);
-  Qc_.diagonal().tail(f).setConstant(noise.transitionNoiseZpp);
-  P_ = Eigen::MatrixXd::Zero(2 * f, 2 * f);
-  P_.diagonal().head(f).setConstant(noise.initVarZ);
-  P_.diagonal().tail(f).setConstant(noise.initVarZp);
   Pn_.resize(2 * f, 2 * f);
   Pdot_.resize(2 * f, 2 * f);
   FP_.resize(2 * f, 2 * f);
@@ -105,7 +112,6 @@ void Cekf::initialize(const FilterSetup& setup) {
   K_.resize(2 * f, p);
   KH_.resize(2 * f, 2 * f);
   J_.resize(2 * f, 2 * f);
-  variance_ = setup.measurementStd.array().square();
   predicted_.resize(p);
   fullInnovation_ = Eigen::VectorXd::Zero(p);
   nu_ = Eigen::VectorXd::Zero(p);
@@ -130,8 +136,6 @@ void Cekf::initialize(const FilterSetup& setup) {
   v_n_.resize(n);
   w_f_.resize(f);
   channels_.resize(p);
-  available_ = 0;
-  lastIterations_ = 0;
 }
 
 Eigen::VectorXd Cekf::lastInnovation() const {
@@ -249,10 +253,26 @@ double Cekf::residual() {
 }
 
 void Cekf::step(const Measurement& measurement) {
-  const int f = model_->dofCount();
-  const auto& ind = model_->independentIndices();
   const int k = available_ = finiteReadings(measurement, channels_.data(), health_);
   qppPrev_ = state_.qpp;
+  loadPreviousEstimate();
+  // 1. Linearisation at the previous estimate (H there only if readings are applied).
+  if (k > 0)
+    evaluateJacobian(state_.q, state_.qp, state_.qpp, state_.t);
+  else
+    deriv_->kinematics().setConfiguration(state_.q);
+  linearise(state_.q, state_.qp, state_.t);
+  integrateRiccati(k);
+  const double tNext = state_.t + dt_;
+  predict(tNext);
+  if (k > 0) fixGain(k, measurement, tNext);
+  solveTrapezoidal(k, measurement, tNext, k > 0);  // with readings, Ha_ holds H at the predictor
+  writeEstimate(tNext);
+}
+
+void Cekf::loadPreviousEstimate() {
+  const int f = model_->dofCount();
+  const auto& ind = model_->independentIndices();
   // Explicit loops: indexing with the std::vector of DOF indices would copy it (allocate).
   for (int i = 0; i < f; ++i) {
     const int c = ind[static_cast<std::size_t>(i)];
@@ -262,14 +282,9 @@ void Cekf::step(const Measurement& measurement) {
     Xd_[i] = state_.qp[c];
     Xd_[f + i] = zpp_[i];
   }
+}
 
-  // 1. Linearisation at the previous estimate (H there only if readings are applied).
-  if (k > 0)
-    evaluateJacobian(state_.q, state_.qp, state_.qpp, state_.t);
-  else
-    deriv_->kinematics().setConfiguration(state_.q);
-  linearise(state_.q, state_.qp, state_.t);
-
+void Cekf::integrateRiccati(int k) {
   // 2. Riccati equation, explicit Euler (riccati_substeps = 1: the reference).
   Pn_ = P_;
   const double h = dt_ / riccatiSubsteps_;
@@ -287,13 +302,16 @@ void Cekf::step(const Measurement& measurement) {
     Pn_ += h * Pdot_;
     symmetrize(Pn_);
   }
+}
 
+void Cekf::predict(double tNext) {
   // 3. Predictor: explicit Euler on X, then the bare model's accelerations.
+  const int f = model_->dofCount();
+  const auto& ind = model_->independentIndices();
   Xn_ = X_ + dt_ * Xd_;
   Xdn_ = Xd_;
   qn_ = state_.q;
   for (int i = 0; i < f; ++i) qn_[ind[static_cast<std::size_t>(i)]] = Xn_[i];
-  const double tNext = state_.t + dt_;
   kin_->setTime(tNext);  // the problems of this step: Φ(q) = b(t⁺), Φq q̇ = ḃ(t⁺), Φq q̈ = b̈(t⁺) − Φ̇q q̇
   if (!kin_->solvePosition(qn_).converged) ++health_.nonConvergedIterations;
   matrixRVelocity(Xn_.tail(f), qpn_);
@@ -301,38 +319,29 @@ void Cekf::step(const Measurement& measurement) {
   reducedDynamics(qpn_);
   w_f_.noalias() = reducedLu_.solve(Qbar_);
   Xdn_.tail(f) = w_f_;
+}
 
+void Cekf::fixGain(int k, const Measurement& measurement, double tNext) {
   // 4. Continuous-time gain K = P⁺ Hᵀ Rn⁻¹, fixed for the step; ν = ŷ − y.
-  bool jacobianCurrent = false;
-  if (k > 0) {
-    evaluateJacobian(qn_, qpn_, qppPrev_, tNext);
-    jacobianCurrent = true;
-    auto K = K_.leftCols(k);
-    K.noalias() = Pn_ * Ha_.topRows(k).transpose();
-    for (int j = 0; j < k; ++j) K.col(j) /= variance_[channels_[j]];
-    evaluateInnovation(qn_, qpn_, qppPrev_, measurement);
-    ++health_.updates;
-  }
+  evaluateJacobian(qn_, qpn_, qppPrev_, tNext);
+  auto K = K_.leftCols(k);
+  K.noalias() = Pn_ * Ha_.topRows(k).transpose();
+  for (int j = 0; j < k; ++j) K.col(j) /= variance_[channels_[j]];
+  evaluateInnovation(qn_, qpn_, qppPrev_, measurement);
+  ++health_.updates;
+}
 
+void Cekf::solveTrapezoidal(int k, const Measurement& measurement, double tNext, bool jacobianCurrent) {
   // 5.–6. Newton iterations on the trapezoidal residual.
+  const int f = model_->dofCount();
+  const auto& ind = model_->independentIndices();
   double error = residual();
   int iterations = 0;
   const double twoOverDt = 2.0 / dt_;
   while (error > tolerance_ && iterations < maxIterations_) {
     ++iterations;
     refreshNewton(iterations, k, tNext);
-    for (int i = 0; i < f; ++i) Rdot_.col(i).noalias() = G_[static_cast<std::size_t>(i)] * qpn_;
-    J_.setZero();
-    J_.topLeftCorner(f, f).diagonal().setConstant(twoOverDt);
-    J_.topRightCorner(f, f).diagonal().setConstant(-1.0);
-    MRdot_.noalias() = M_ * Rdot_;
-    J_.bottomRightCorner(f, f).noalias() = kin_->R().transpose() * MRdot_;
-    J_.bottomRightCorner(f, f) += twoOverDt * Mbar_;
-    if (k > 0) {
-      KH_.noalias() = K_.leftCols(k) * newtonSensorJacobian(jacobianCurrent).topRows(k);
-      J_.topRows(f) += KH_.topRows(f);
-      J_.bottomRows(f).noalias() += Mbar_ * KH_.bottomRows(f);
-    }
+    assembleNewtonMatrix(k, jacobianCurrent);
     newtonLu_.compute(J_);
     dX_.noalias() = newtonLu_.solve(g_);
     Xn_ -= dX_;
@@ -347,8 +356,28 @@ void Cekf::step(const Measurement& measurement) {
   }
   lastIterations_ = iterations;
   if (error > tolerance_) ++health_.nonConvergedIterations;
+}
 
+void Cekf::assembleNewtonMatrix(int k, bool jacobianCurrent) {
+  const int f = model_->dofCount();
+  const double twoOverDt = 2.0 / dt_;
+  for (int i = 0; i < f; ++i) Rdot_.col(i).noalias() = G_[static_cast<std::size_t>(i)] * qpn_;
+  J_.setZero();
+  J_.topLeftCorner(f, f).diagonal().setConstant(twoOverDt);
+  J_.topRightCorner(f, f).diagonal().setConstant(-1.0);
+  MRdot_.noalias() = M_ * Rdot_;
+  J_.bottomRightCorner(f, f).noalias() = kin_->R().transpose() * MRdot_;
+  J_.bottomRightCorner(f, f) += twoOverDt * Mbar_;
+  if (k > 0) {
+    KH_.noalias() = K_.leftCols(k) * newtonSensorJacobian(jacobianCurrent).topRows(k);
+    J_.topRows(f) += KH_.topRows(f);
+    J_.bottomRows(f).noalias() += Mbar_ * KH_.bottomRows(f);
+  }
+}
+
+void Cekf::writeEstimate(double tNext) {
   // 7. Output: the model's z̈ (without the Kalman term) and the kinematic problems.
+  const int f = model_->dofCount();
   w_f_.noalias() = reducedLu_.solve(Qbar_);
   P_ = Pn_;
   state_.q = qn_;

@@ -143,6 +143,17 @@ protected:
   /// g from Xn_, Xdn_, nu_ (K_, M̄ current).
   double residual();
 
+  /// Sizes every workspace of step() for n coordinates, m constraints, f DOFs, p channels.
+  void sizeWorkspace(int n, int m, int f, int p);
+  // The stages of step() (the list above; stage 1 is linearise()).
+  void loadPreviousEstimate();                      // X, Ẋ, z̈ from the previous estimate
+  void integrateRiccati(int k);                     // 2: P⁺ into Pn_
+  void predict(double tNext);                       // 3: Xn_, Xdn_, qn_, qpn_, Q_
+  void fixGain(int k, const Measurement& measurement, double tNext);  // 4: K, ν (and H) at the predictor
+  void solveTrapezoidal(int k, const Measurement& measurement, double tNext, bool jacobianCurrent);  // 5.–6.
+  void assembleNewtonMatrix(int k, bool jacobianCurrent);  // J_ at the iterate
+  void writeEstimate(double tNext);                 // 7
+
   double tolerance_ = 1e-5;
   int maxIterations_ = 1000;
   int riccatiSubsteps_ = 1;
