@@ -70,7 +70,6 @@ void DiekfPm::step(const Measurement& measurement) {
   for (int j = 0; j < k; ++j) cov_[j] = variance_[channels_[static_cast<std::size_t>(j)]];
   auto H = H_.topRows(rows);
   auto HP = HP_.topRows(rows);
-  auto Kt = Kt_.topRows(rows);
   auto v = v_.head(rows);
   // 2. Iterated EKF with the constraints as perfect measurements.
   X_ = Xm_;
@@ -82,27 +81,7 @@ void DiekfPm::step(const Measurement& measurement) {
     state_.q = X_.head(n);
     state_.qp = X_.tail(n);
     accelerations_->accelerations(state_.q, state_.qp, state_.t, state_.qpp);
-    // Constraint rows: [Φq 0; (Φq q̇)_q Φq] and c = [Φ − b; Φq q̇ − ḃ].
-    residuals_.position(state_.q, c_.head(m));
-    model_->constraintJacobian(state_.q, H.block(k, 0, m, n));
-    H.block(k, n, m, n).setZero();  // may hold a reading row of a step with more channels
-    model_->constraintVelocityJacobian(state_.q, state_.qp, H.block(k + m, 0, m, n));
-    H.block(k + m, n, m, n) = H.block(k, 0, m, n);
-    c_.tail(m).noalias() = H.block(k, 0, m, n) * state_.qp;
-    residuals_.offsetVelocity(c_.tail(m));
-    v.tail(2 * m) = -c_;
-    cov_.segment(k, 2 * m).setConstant(options_.constraintNoise * std::exp(-options_.constraintNoiseDecay * iteration));
-    if (k > 0) {
-      sensors_->measure(state_.q, state_.qp, state_.qpp, predicted_);
-      sensors_->jacobians(state_.q, state_.qp, state_.qpp, hq_, hqp_, hqpp_);
-      sensors_->innovation(measurement.values, predicted_, fullInnovation_);
-      for (int j = 0; j < k; ++j) {
-        const int c = channels_[static_cast<std::size_t>(j)];
-        H.row(j).head(n) = hq_.row(c);
-        H.row(j).tail(n) = hqp_.row(c);
-        v[j] = innovation_[j] = fullInnovation_[c];
-      }
-    }
+    stackRows(k, iteration, measurement);
     err = c_.norm();
     HP.noalias() = H * Pm_;
     Eigen::Ref<Eigen::MatrixXd> S = S_.topLeftCorner(rows, rows);
@@ -123,23 +102,54 @@ void DiekfPm::step(const Measurement& measurement) {
     haveGain = true;
   }
   if (err > options_.constraintTolerance && iteration >= options_.maxIterations) ++health_.nonConvergedIterations;
-  // 3. Covariance with the last gain, Kᵀ = S⁻¹ H P⁻; accelerations at the estimate.
-  if (haveGain) {
-    Kt = HP;
-    choleskySolveInPlace(S_.topLeftCorner(rows, rows), Kt);
-    P_ = Pm_;
-    P_.noalias() -= Kt.transpose() * HP;
-    symmetrize(P_);
-    appliedChannels_ = k;
-    if (k > 0) ++health_.updates;
-  } else {
-    P_ = Pm_;
-    appliedChannels_ = 0;
-  }
+  updateCovariance(haveGain, k, rows);
   state_.q = X_.head(n);
   state_.qp = X_.tail(n);
   accelerations_->accelerations(state_.q, state_.qp, state_.t, state_.qpp);
   if (!isPositiveDefinite(P_, scratch_)) ++health_.notPositiveDefinite;
+}
+
+void DiekfPm::stackRows(int k, int iteration, const Measurement& measurement) {
+  const int n = model_->coordinateCount();
+  const int m = model_->constraintCount();
+  auto H = H_.topRows(k + 2 * m);
+  // Constraint rows: [Φq 0; (Φq q̇)_q Φq] and c = [Φ − b; Φq q̇ − ḃ].
+  residuals_.position(state_.q, c_.head(m));
+  model_->constraintJacobian(state_.q, H.block(k, 0, m, n));
+  H.block(k, n, m, n).setZero();  // may hold a reading row of a step with more channels
+  model_->constraintVelocityJacobian(state_.q, state_.qp, H.block(k + m, 0, m, n));
+  H.block(k + m, n, m, n) = H.block(k, 0, m, n);
+  c_.tail(m).noalias() = H.block(k, 0, m, n) * state_.qp;
+  residuals_.offsetVelocity(c_.tail(m));
+  v_.segment(k, 2 * m) = -c_;
+  cov_.segment(k, 2 * m).setConstant(options_.constraintNoise * std::exp(-options_.constraintNoiseDecay * iteration));
+  if (k == 0) return;
+  sensors_->measure(state_.q, state_.qp, state_.qpp, predicted_);
+  sensors_->jacobians(state_.q, state_.qp, state_.qpp, hq_, hqp_, hqpp_);
+  sensors_->innovation(measurement.values, predicted_, fullInnovation_);
+  for (int j = 0; j < k; ++j) {
+    const int c = channels_[static_cast<std::size_t>(j)];
+    H.row(j).head(n) = hq_.row(c);
+    H.row(j).tail(n) = hqp_.row(c);
+    v_[j] = innovation_[j] = fullInnovation_[c];
+  }
+}
+
+void DiekfPm::updateCovariance(bool haveGain, int k, int rows) {
+  // 3. Covariance with the last gain, Kᵀ = S⁻¹ H P⁻ (none: P⁻ kept).
+  P_ = Pm_;
+  if (!haveGain) {
+    appliedChannels_ = 0;
+    return;
+  }
+  auto Kt = Kt_.topRows(rows);
+  auto HP = HP_.topRows(rows);
+  Kt = HP;
+  choleskySolveInPlace(S_.topLeftCorner(rows, rows), Kt);
+  P_.noalias() -= Kt.transpose() * HP;
+  symmetrize(P_);
+  appliedChannels_ = k;
+  if (k > 0) ++health_.updates;
 }
 
 }  // namespace mbobs::filters

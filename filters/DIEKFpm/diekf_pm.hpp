@@ -80,6 +80,12 @@ public:
   Eigen::VectorXd lastInnovation() const override { return innovation_.head(appliedChannels_); }
 
 private:
+  /// The rows of iteration `iteration` at the iterate: the k readings' H and ν, then the
+  /// constraints' [Φq 0; (Φq q̇)_q Φq], −c and their decaying noise.
+  void stackRows(int k, int iteration, const Measurement& measurement);
+  /// P from the last gain of the iterations (none: P⁻).
+  void updateCovariance(bool haveGain, int k, int rows);
+
   FullStateOptions options_;  // constraint_tolerance, max_iterations, perfect_measurement_*
   FullStateNoise plantNoise_;
   ConstraintResiduals residuals_;  // c = [Φ − b; Φq q̇ − ḃ] at the step's time
