@@ -87,85 +87,66 @@ private:
   bool started_ = false;
 };
 
+/// Two points at one (x, y): the surface would have two heights there. Points closer than
+/// 1e-8 of the survey's diagonal (1.4 µm for a 120 m × 80 m car park) count as one position
+/// too: Qhull stops separating points about 1e-11 of the size apart, and the margin keeps
+/// well clear of that.
+void refuseClosePoints(const std::vector<SurveyPoint>& points, const std::string& source, double minimumSpacing) {
+  auto at = [&points](int i) -> const SurveyPoint& { return points[static_cast<std::size_t>(i)]; };
+  std::vector<int> order(points.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int i, int j) {
+    if (at(i).x != at(j).x) return at(i).x < at(j).x;
+    if (at(i).y != at(j).y) return at(i).y < at(j).y;
+    return at(i).line < at(j).line;
+  });
+  for (std::size_t k = 0; k < order.size(); ++k)
+    for (std::size_t m = k + 1; m < order.size() && at(order[m]).x - at(order[k]).x <= minimumSpacing; ++m) {
+      const SurveyPoint& p = at(order[k]);
+      const SurveyPoint& q = at(order[m]);
+      const double distance = std::hypot(q.x - p.x, q.y - p.y);
+      if (distance > minimumSpacing) continue;
+      const bool qLater = q.line >= p.line;
+      const SurveyPoint& later = qLater ? q : p;
+      const SurveyPoint& earlier = qLater ? p : q;
+      const std::string other = earlier.line > 0 ? "line " + std::to_string(earlier.line) : "another point";
+      if (distance == 0.0)
+        throw InputError(where(source, later.line) + ": the point " + xy(later) + " repeats the (x, y) of " + other);
+      char gap[96];
+      std::snprintf(gap, sizeof gap, " lies %.3g m from ", distance);
+      char limit[64];
+      std::snprintf(limit, sizeof limit, " (closer than %.3g m", minimumSpacing);
+      throw InputError(where(source, later.line) + ": the point " + xy(later) + gap + other + limit +
+                       ", too close to triangulate); remove one of them");
+    }
+}
+
+/// All points on one line span no area (Qhull would stop with a precision error).
+void refuseCollinear(const std::vector<SurveyPoint>& points, const std::string& whole) {
+  const SurveyPoint& p0 = points[0];
+  std::size_t far = 0;
+  double farthest = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double d = std::hypot(points[i].x - p0.x, points[i].y - p0.y);
+    if (d > farthest) farthest = d, far = i;
+  }
+  const SurveyPoint& p1 = points[far];
+  double offLine = 0.0;
+  for (const auto& p : points) offLine = std::max(offLine, std::abs(orient(p.x, p.y, p0, p1)) / farthest);
+  if (offLine <= 1e-9 * farthest)
+    throw InputError(whole + "all " + std::to_string(points.size()) +
+                     " points lie on one line in (x, y); a surface needs points spanning an area");
+}
+
 }  // namespace
 
-MeshTerrain::MeshTerrain(Survey survey) : source_(std::move(survey.source)), points_(std::move(survey.points)) {
+/// Delaunay triangulation of (x, y) by Qhull: "d" Delaunay, "Qt" triangulated output (a
+/// square of cocircular points gives two triangles), "Qbb" scale the lifted coordinate,
+/// "Qz" add a point at infinity (for cocircular input), "Qc" keep coplanar points, "Q12"
+/// allow wide facets. Coordinates relative to the centroid, for conditioning.
+void MeshTerrain::triangulate(double cx, double cy, double diagonal, const std::string& whole) {
   const int n = static_cast<int>(points_.size());
-  const std::string whole = where(source_, survey.lastLine) + ": ";
-  if (n < 3)
-    throw InputError(whole + "a survey needs at least 3 points, got " + std::to_string(n));
-
-  xMin_ = xMax_ = points_[0].x;
-  yMin_ = yMax_ = points_[0].y;
-  double cx = 0.0, cy = 0.0;
-  for (const auto& p : points_) {
-    xMin_ = std::min(xMin_, p.x);
-    xMax_ = std::max(xMax_, p.x);
-    yMin_ = std::min(yMin_, p.y);
-    yMax_ = std::max(yMax_, p.y);
-    cx += p.x;
-    cy += p.y;
-  }
-  cx /= n;
-  cy /= n;
-  const double diagonal = std::hypot(xMax_ - xMin_, yMax_ - yMin_);
-
-  // Two points at one (x, y): the surface would have two heights there. Points closer than
-  // 1e-8 of the survey's diagonal (1.4 µm for a 120 m × 80 m car park) count as one position
-  // too: Qhull stops separating points about 1e-11 of the size apart, and the margin keeps
-  // well clear of that.
-  const double minimumSpacing = 1e-8 * diagonal;
   auto at = [this](int i) -> const SurveyPoint& { return points_[static_cast<std::size_t>(i)]; };
-  {
-    std::vector<int> order(static_cast<std::size_t>(n));
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](int i, int j) {
-      if (at(i).x != at(j).x) return at(i).x < at(j).x;
-      if (at(i).y != at(j).y) return at(i).y < at(j).y;
-      return at(i).line < at(j).line;
-    });
-    for (std::size_t k = 0; k < order.size(); ++k)
-      for (std::size_t m = k + 1; m < order.size() && at(order[m]).x - at(order[k]).x <= minimumSpacing; ++m) {
-        const SurveyPoint& p = at(order[k]);
-        const SurveyPoint& q = at(order[m]);
-        const double distance = std::hypot(q.x - p.x, q.y - p.y);
-        if (distance > minimumSpacing) continue;
-        const bool qLater = q.line >= p.line;
-        const SurveyPoint& later = qLater ? q : p;
-        const SurveyPoint& earlier = qLater ? p : q;
-        const std::string other = earlier.line > 0 ? "line " + std::to_string(earlier.line) : "another point";
-        if (distance == 0.0)
-          throw InputError(where(source_, later.line) + ": the point " + xy(later) + " repeats the (x, y) of " + other);
-        char gap[96];
-        std::snprintf(gap, sizeof gap, " lies %.3g m from ", distance);
-        char limit[64];
-        std::snprintf(limit, sizeof limit, " (closer than %.3g m", minimumSpacing);
-        throw InputError(where(source_, later.line) + ": the point " + xy(later) + gap + other + limit +
-                         ", too close to triangulate); remove one of them");
-      }
-  }
-
-  // All points on one line span no area (Qhull would stop with a precision error).
-  {
-    const SurveyPoint& p0 = points_[0];
-    std::size_t far = 0;
-    double farthest = 0.0;
-    for (std::size_t i = 0; i < points_.size(); ++i) {
-      const double d = std::hypot(points_[i].x - p0.x, points_[i].y - p0.y);
-      if (d > farthest) farthest = d, far = i;
-    }
-    const SurveyPoint& p1 = points_[far];
-    double offLine = 0.0;
-    for (const auto& p : points_) offLine = std::max(offLine, std::abs(orient(p.x, p.y, p0, p1)) / farthest);
-    if (offLine <= 1e-9 * farthest)
-      throw InputError(whole + "all " + std::to_string(n) +
-                       " points lie on one line in (x, y); a surface needs points spanning an area");
-  }
-
-  // Delaunay triangulation of (x, y) by Qhull: "d" Delaunay, "Qt" triangulated output (a
-  // square of cocircular points gives two triangles), "Qbb" scale the lifted coordinate,
-  // "Qz" add a point at infinity (for cocircular input), "Qc" keep coplanar points, "Q12"
-  // allow wide facets. Coordinates relative to the centroid, for conditioning.
   std::vector<double> coordinates(2 * points_.size());
   for (std::size_t i = 0; i < points_.size(); ++i) {
     coordinates[2 * i] = points_[i].x - cx;
@@ -216,7 +197,10 @@ MeshTerrain::MeshTerrain(Survey survey) : source_(std::move(survey.source)), poi
     };
     return key(s) < key(t);
   });
+}
 
+/// Every point a vertex of some triangle (Qhull merges points within its precision).
+void MeshTerrain::refuseUnusedPoints() const {
   std::vector<bool> used(points_.size(), false);
   for (const auto& t : triangles_)
     for (int v : t.v) used[static_cast<std::size_t>(v)] = true;
@@ -225,7 +209,34 @@ MeshTerrain::MeshTerrain(Survey survey) : source_(std::move(survey.source)), poi
       throw InputError(where(source_, points_[i].line) + ": the point " + xy(points_[i]) +
                        " is not a vertex of the triangulation: it lies too close to another point "
                        "(within Qhull's precision); remove one of them");
+}
 
+MeshTerrain::MeshTerrain(Survey survey) : source_(std::move(survey.source)), points_(std::move(survey.points)) {
+  const int n = static_cast<int>(points_.size());
+  const std::string whole = where(source_, survey.lastLine) + ": ";
+  if (n < 3)
+    throw InputError(whole + "a survey needs at least 3 points, got " + std::to_string(n));
+
+  xMin_ = xMax_ = points_[0].x;
+  yMin_ = yMax_ = points_[0].y;
+  double cx = 0.0, cy = 0.0;
+  for (const auto& p : points_) {
+    xMin_ = std::min(xMin_, p.x);
+    xMax_ = std::max(xMax_, p.x);
+    yMin_ = std::min(yMin_, p.y);
+    yMax_ = std::max(yMax_, p.y);
+    cx += p.x;
+    cy += p.y;
+  }
+  cx /= n;
+  cy /= n;
+  const double diagonal = std::hypot(xMax_ - xMin_, yMax_ - yMin_);
+
+  // Points closer than 1e-8 of the survey's diagonal count as one position (refuseClosePoints).
+  refuseClosePoints(points_, source_, 1e-8 * diagonal);
+  refuseCollinear(points_, whole);
+  triangulate(cx, cy, diagonal, whole);
+  refuseUnusedPoints();
   buildHull();
   buildGrid();
 }

@@ -95,6 +95,10 @@ private:
   int cellOf(double x, double y) const;
   void interpolate(int t, double x, double y, double& height, Eigen::Vector3d& normal) const;
   void extrapolate(double x, double y, double& height, Eigen::Vector3d& normal) const;
+  /// triangles_: the Delaunay triangles of points_ (centroid (cx, cy), survey diagonal in m),
+  /// counter-clockwise, in a stable order; `whole` starts the messages about the whole survey.
+  void triangulate(double cx, double cy, double diagonal, const std::string& whole);
+  void refuseUnusedPoints() const;
   void buildHull();
   void buildGrid();
 
