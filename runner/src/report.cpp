@@ -477,125 +477,140 @@ private:
     }
   }
 
+  /// What the reading of one model error gathers over its sensor sets.
+  struct ReadingTally {
+    std::map<int, std::vector<std::string>> wins, cheapest;  // filter → the sets it is best on
+    std::vector<std::string> notTracking, unfinished;
+    int columns = 0;  // sensor sets with at least one ranked filter
+  };
+
   void reading(int m) {
     out_ << "\n" << level() << " Reading\n\n";
-    std::map<int, std::vector<std::string>> wins, cheapest;
-    std::vector<std::string> notTracking, unfinished;
+    ReadingTally tally;
+    for (std::size_t s = 0; s < e_.sensorSets.size(); ++s) readingOfSet(m, static_cast<int>(s), tally);
+    if (tally.columns > 1) readingOverall(tally);
+    readingRunsAndTracking(tally);
+  }
+
+  /// The line of sensor set s: the most accurate filters, the cheapest, the trade-offs.
+  void readingOfSet(int m, int s, ReadingTally& tally) {
     const auto u = uncorrected_.find(m);
-    int columns = 0;
-    for (std::size_t s = 0; s < e_.sensorSets.size(); ++s) {
-      const std::string& set = e_.sensorSets[s].name;
-      std::vector<int> ranked;
-      for (std::size_t f = 0; f < e_.filters.size(); ++f) {
-        const Cell* c = cell(m, static_cast<int>(s), static_cast<int>(f));
-        if (c == nullptr) continue;
-        if (c->diverged + c->failed > 0)
-          unfinished.push_back(e_.filters[f].name + " on " + set +
-                               (c->diverged > 0 ? " (diverged at step " + std::to_string(c->firstDivergence) + ")"
-                                                : " (failed)"));
-        if (c->has(Metric::position)) ranked.push_back(static_cast<int>(f));
-      }
-      if (ranked.empty()) continue;
-      ++columns;
-      std::sort(ranked.begin(), ranked.end(), [&](int a, int b) {
-        return cell(m, static_cast<int>(s), a)->value(Metric::position) <
-               cell(m, static_cast<int>(s), b)->value(Metric::position);
-      });
-      const Cell* best = cell(m, static_cast<int>(s), ranked[0]);
-      const double bestRmse = best->value(Metric::position);
-      wins[ranked[0]].push_back(set);
-      out_ << "- **" << md(set) << "**: most accurate **" << md(e_.filters[static_cast<std::size_t>(ranked[0])].name)
-           << "** (position RMSE " << fmt(bestRmse);
-      if (u != uncorrected_.end() && bestRmse > 0)
-        out_ << ", " << ratio(u->second.position, bestRmse) << "× below the uncorrected model";
-      out_ << ")";
-      if (ranked.size() > 1) {
-        const Cell* second = cell(m, static_cast<int>(s), ranked[1]);
-        out_ << ", then " << md(e_.filters[static_cast<std::size_t>(ranked[1])].name) << " ("
-             << fmt(second->value(Metric::position)) << ")";
-      }
-      // Cheapest, and the filters no other beats in both accuracy and cost.
-      std::vector<int> timed;
-      for (const int f : ranked)
-        if (cell(m, static_cast<int>(s), f)->has(Metric::cost)) timed.push_back(f);
-      if (!timed.empty()) {
-        const int cheap = *std::min_element(timed.begin(), timed.end(), [&](int a, int b) {
-          return cell(m, static_cast<int>(s), a)->value(Metric::cost) < cell(m, static_cast<int>(s), b)->value(Metric::cost);
-        });
-        cheapest[cheap].push_back(set);
-        out_ << "; cheapest " << md(e_.filters[static_cast<std::size_t>(cheap)].name) << " ("
-             << fmt(cell(m, static_cast<int>(s), cheap)->value(Metric::cost)) << " µs/step)";
-        std::vector<std::string> front;
-        for (const int f : timed) {
-          const Cell* c = cell(m, static_cast<int>(s), f);
-          bool dominated = false;
-          for (const int g : timed) {
-            const Cell* d = cell(m, static_cast<int>(s), g);
-            if (g != f && d->value(Metric::position) <= c->value(Metric::position) &&
-                d->value(Metric::cost) <= c->value(Metric::cost) &&
-                (d->value(Metric::position) < c->value(Metric::position) || d->value(Metric::cost) < c->value(Metric::cost)))
-              dominated = true;
-          }
-          if (!dominated) front.push_back(e_.filters[static_cast<std::size_t>(f)].name);
-        }
-        std::string list;
-        for (const auto& name : front) list += (list.empty() ? "" : ", ") + md(name);
-        out_ << "; best trade-offs (no other filter both more accurate and cheaper): " << list;
-      }
-      out_ << ".\n";
-      for (const int f : ranked) {
-        const Cell* c = cell(m, static_cast<int>(s), f);
-        const double v = c->value(Metric::position);
-        const bool behind = v > 10.0 * bestRmse;
-        const bool noBetter = u != uncorrected_.end() && v >= u->second.position;
-        if (behind || noBetter)
-          notTracking.push_back(e_.filters[static_cast<std::size_t>(f)].name + " on " + set + " (position RMSE " +
-                                fmt(v) + (noBetter ? ", no better than the uncorrected model" : "") +
-                                (behind && !noBetter ? ", " + ratio(v, bestRmse) + "× the best" : "") + ")");
-      }
+    const std::string& set = e_.sensorSets[static_cast<std::size_t>(s)].name;
+    std::vector<int> ranked;
+    for (std::size_t f = 0; f < e_.filters.size(); ++f) {
+      const Cell* c = cell(m, s, static_cast<int>(f));
+      if (c == nullptr) continue;
+      if (c->diverged + c->failed > 0)
+        tally.unfinished.push_back(e_.filters[f].name + " on " + set +
+                                   (c->diverged > 0 ? " (diverged at step " + std::to_string(c->firstDivergence) + ")"
+                                                    : " (failed)"));
+      if (c->has(Metric::position)) ranked.push_back(static_cast<int>(f));
     }
-    if (columns > 1) {
-      std::vector<std::pair<int, int>> order;  // wins, filter
-      for (const auto& [f, sets] : wins) order.push_back({static_cast<int>(sets.size()), f});
-      std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) {
-        return a.first != b.first ? a.first > b.first : a.second < b.second;
-      });
-      out_ << "- Overall, most accurate: ";
-      for (std::size_t i = 0; i < order.size(); ++i) {
-        const auto& sets = wins[order[i].second];
-        std::string list;
-        for (const auto& s : sets) list += (list.empty() ? "" : ", ") + md(s);
-        out_ << (i == 0 ? "" : "; ") << "**" << md(e_.filters[static_cast<std::size_t>(order[i].second)].name) << "** on "
-             << sets.size() << " of " << columns << " sensor sets (" << list << ")";
+    if (ranked.empty()) return;
+    ++tally.columns;
+    std::sort(ranked.begin(), ranked.end(), [&](int a, int b) {
+      return cell(m, s, a)->value(Metric::position) < cell(m, s, b)->value(Metric::position);
+    });
+    const double bestRmse = cell(m, s, ranked[0])->value(Metric::position);
+    tally.wins[ranked[0]].push_back(set);
+    out_ << "- **" << md(set) << "**: most accurate **" << md(e_.filters[static_cast<std::size_t>(ranked[0])].name)
+         << "** (position RMSE " << fmt(bestRmse);
+    if (u != uncorrected_.end() && bestRmse > 0)
+      out_ << ", " << ratio(u->second.position, bestRmse) << "× below the uncorrected model";
+    out_ << ")";
+    if (ranked.size() > 1) {
+      const Cell* second = cell(m, s, ranked[1]);
+      out_ << ", then " << md(e_.filters[static_cast<std::size_t>(ranked[1])].name) << " ("
+           << fmt(second->value(Metric::position)) << ")";
+    }
+    readingCost(m, s, ranked, tally);
+    out_ << ".\n";
+    for (const int f : ranked) {
+      const double v = cell(m, s, f)->value(Metric::position);
+      const bool behind = v > 10.0 * bestRmse;
+      const bool noBetter = u != uncorrected_.end() && v >= u->second.position;
+      if (behind || noBetter)
+        tally.notTracking.push_back(e_.filters[static_cast<std::size_t>(f)].name + " on " + set + " (position RMSE " +
+                                    fmt(v) + (noBetter ? ", no better than the uncorrected model" : "") +
+                                    (behind && !noBetter ? ", " + ratio(v, bestRmse) + "× the best" : "") + ")");
+    }
+  }
+
+  /// The cheapest of the ranked filters on set s, and those no other beats in both accuracy and cost.
+  void readingCost(int m, int s, const std::vector<int>& ranked, ReadingTally& tally) {
+    std::vector<int> timed;
+    for (const int f : ranked)
+      if (cell(m, s, f)->has(Metric::cost)) timed.push_back(f);
+    if (timed.empty()) return;
+    const int cheap = *std::min_element(timed.begin(), timed.end(), [&](int a, int b) {
+      return cell(m, s, a)->value(Metric::cost) < cell(m, s, b)->value(Metric::cost);
+    });
+    tally.cheapest[cheap].push_back(e_.sensorSets[static_cast<std::size_t>(s)].name);
+    out_ << "; cheapest " << md(e_.filters[static_cast<std::size_t>(cheap)].name) << " ("
+         << fmt(cell(m, s, cheap)->value(Metric::cost)) << " µs/step)";
+    std::string list;
+    for (const int f : timed) {
+      const Cell* c = cell(m, s, f);
+      bool dominated = false;
+      for (const int g : timed) {
+        const Cell* d = cell(m, s, g);
+        if (g != f && d->value(Metric::position) <= c->value(Metric::position) &&
+            d->value(Metric::cost) <= c->value(Metric::cost) &&
+            (d->value(Metric::position) < c->value(Metric::position) || d->value(Metric::cost) < c->value(Metric::cost)))
+          dominated = true;
+      }
+      if (!dominated) list += (list.empty() ? "" : ", ") + md(e_.filters[static_cast<std::size_t>(f)].name);
+    }
+    out_ << "; best trade-offs (no other filter both more accurate and cheaper): " << list;
+  }
+
+  /// Over the sensor sets: who is most accurate on how many, and the cheapest.
+  void readingOverall(ReadingTally& tally) {
+    std::vector<std::pair<int, int>> order;  // wins, filter
+    for (const auto& [f, sets] : tally.wins) order.push_back({static_cast<int>(sets.size()), f});
+    std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) {
+      return a.first != b.first ? a.first > b.first : a.second < b.second;
+    });
+    out_ << "- Overall, most accurate: ";
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      const auto& sets = tally.wins[order[i].second];
+      std::string list;
+      for (const auto& set : sets) list += (list.empty() ? "" : ", ") + md(set);
+      out_ << (i == 0 ? "" : "; ") << "**" << md(e_.filters[static_cast<std::size_t>(order[i].second)].name) << "** on "
+           << sets.size() << " of " << tally.columns << " sensor sets (" << list << ")";
+    }
+    out_ << ".";
+    if (!tally.cheapest.empty()) {
+      out_ << " Cheapest: ";
+      bool first = true;
+      for (const auto& [f, sets] : tally.cheapest) {
+        out_ << (first ? "" : "; ") << md(e_.filters[static_cast<std::size_t>(f)].name) << " on " << sets.size()
+             << " of " << tally.columns;
+        first = false;
       }
       out_ << ".";
-      if (!cheapest.empty()) {
-        out_ << " Cheapest: ";
-        bool first = true;
-        for (const auto& [f, sets] : cheapest) {
-          out_ << (first ? "" : "; ") << md(e_.filters[static_cast<std::size_t>(f)].name) << " on " << sets.size()
-               << " of " << columns;
-          first = false;
-        }
-        out_ << ".";
-      }
-      out_ << "\n";
     }
-    if (unfinished.empty()) out_ << "- Every filter ran to the end on every sensor set.\n";
-    else {
+    out_ << "\n";
+  }
+
+  /// The runs that did not finish, and the filters that do not track.
+  void readingRunsAndTracking(const ReadingTally& tally) {
+    if (tally.unfinished.empty()) {
+      out_ << "- Every filter ran to the end on every sensor set.\n";
+    } else {
       out_ << "- Did not run to the end: ";
-      for (std::size_t i = 0; i < unfinished.size(); ++i) out_ << (i == 0 ? "" : "; ") << md(unfinished[i]);
+      for (std::size_t i = 0; i < tally.unfinished.size(); ++i) out_ << (i == 0 ? "" : "; ") << md(tally.unfinished[i]);
       out_ << ".\n";
     }
-    if (!scored())
+    if (!scored()) {
       out_ << "- Whether the filters track cannot be judged here: the log has no truth to compare with.\n";
-    else if (notTracking.empty())
+    } else if (tally.notTracking.empty()) {
       out_ << "- Every filter that ran to the end tracks the mechanism (position RMSE below the uncorrected "
               "model's and within 10× the best filter's on the set).\n";
-    else {
+    } else {
       out_ << "- Not tracking (position RMSE not below the uncorrected model's, or more than 10× the best "
               "filter's on the set): ";
-      for (std::size_t i = 0; i < notTracking.size(); ++i) out_ << (i == 0 ? "" : "; ") << md(notTracking[i]);
+      for (std::size_t i = 0; i < tally.notTracking.size(); ++i) out_ << (i == 0 ? "" : "; ") << md(tally.notTracking[i]);
       out_ << ".\n";
     }
   }
