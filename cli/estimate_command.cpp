@@ -99,7 +99,8 @@ void printErrors(const char* label, const DofErrors& e) {
               e.meanPosition(), e.meanVelocity(), e.meanAcceleration());
 }
 
-int runEstimate(const EstimateOptions& o) {
+/// The options' values, before anything is created (exit 2 for each).
+void checkEstimateOptions(const EstimateOptions& o) {
   if (!(o.duration > 0.0) || !std::isfinite(o.duration))
     throw InputError("--duration: expected a positive number of seconds");
   if (!(o.dt > 0.0) || !std::isfinite(o.dt)) throw InputError("--dt: expected a positive number of seconds");
@@ -111,6 +112,46 @@ int runEstimate(const EstimateOptions& o) {
   if (o.timingRepetitions < 1 || o.timingRepetitions > runner::kMaxTimingRepetitions)
     throw InputError("--timing-repetitions: expected an integer from 1 to " +
                      std::to_string(runner::kMaxTimingRepetitions) + ", got " + std::to_string(o.timingRepetitions));
+}
+
+/// The summary on stdout; returns the exit code (1 for a diverged run).
+int printEstimate(const EstimateOptions& o, const SensorSet& filterSensors, const GroundTruth& groundTruth,
+                  const EstimationResult& result, std::uint64_t seed, const std::string& path) {
+  std::printf("estimated %s with %s: %lld steps of %g s, seed %llu, sensors", o.model.c_str(),
+              o.filter.c_str(), static_cast<long long>(groundTruth.steps()), o.dt,
+              static_cast<unsigned long long>(seed));
+  for (std::size_t k = 0; k < filterSensors.size(); ++k) std::printf(" %s", filterSensors[k].name().c_str());
+  std::printf("\n  estimate     %s\n", path.c_str());
+  // A diverged run's errors cover only the steps before it diverged: say so on the same line,
+  // so that a short, small-looking RMSE is never read as a result.
+  if (result.diverged)
+    std::printf("  RMSE of the DOFs only up to step %lld, where the filter DIVERGED (not a result; mean "
+                "over DOFs; rad, rad/s, rad/s^2 for angles):\n",
+                static_cast<long long>(result.divergedAtStep));
+  else
+    std::printf("  RMSE of the DOFs (mean over DOFs; rad, rad/s, rad/s^2 for angles):\n");
+  printErrors(o.filter.c_str(), result.filter);
+  printErrors("uncorrected", result.uncorrected);
+  std::printf("  cost         %.2f us/step, real-time factor %.1f (median of %d run%s)\n",
+              result.microsecondsPerStep, result.realTimeFactor, o.timingRepetitions,
+              o.timingRepetitions == 1 ? "" : "s");
+  std::printf("  consistency  mean NEES %.3g over %d estimated quantities\n", result.neesMean,
+              result.neesDimension);
+  const auto& h = result.health;
+  std::printf("  health       updates %ld, non-finite readings skipped %ld, covariance not PD %ld, "
+              "non-converged iterations %ld\n",
+              h.updates, h.skippedNonFinite, h.notPositiveDefinite, h.nonConvergedIterations);
+  if (result.diverged) {
+    std::printf("  status       diverged at step %lld: %s\n", static_cast<long long>(result.divergedAtStep),
+                result.message.c_str());
+    return kExitRunFailed;
+  }
+  std::printf("  status       ok\n");
+  return kExitOk;
+}
+
+int runEstimate(const EstimateOptions& o) {
+  checkEstimateOptions(o);
   const std::uint64_t seed = parseSeed(o.seed, "--seed");
 
   auto& registry = PluginRegistry::instance();
@@ -165,37 +206,7 @@ int runEstimate(const EstimateOptions& o) {
   writeEstimateCsv(output.stream(), *filterModel, groundTruth, result, o.dt);
   output.commit();
 
-  std::printf("estimated %s with %s: %lld steps of %g s, seed %llu, sensors", o.model.c_str(),
-              o.filter.c_str(), static_cast<long long>(groundTruth.steps()), o.dt,
-              static_cast<unsigned long long>(seed));
-  for (std::size_t k = 0; k < filterSensors.size(); ++k) std::printf(" %s", filterSensors[k].name().c_str());
-  std::printf("\n  estimate     %s\n", path.c_str());
-  // A diverged run's errors cover only the steps before it diverged: say so on the same line,
-  // so that a short, small-looking RMSE is never read as a result.
-  if (result.diverged)
-    std::printf("  RMSE of the DOFs only up to step %lld, where the filter DIVERGED (not a result; mean "
-                "over DOFs; rad, rad/s, rad/s^2 for angles):\n",
-                static_cast<long long>(result.divergedAtStep));
-  else
-    std::printf("  RMSE of the DOFs (mean over DOFs; rad, rad/s, rad/s^2 for angles):\n");
-  printErrors(o.filter.c_str(), result.filter);
-  printErrors("uncorrected", result.uncorrected);
-  std::printf("  cost         %.2f us/step, real-time factor %.1f (median of %d run%s)\n",
-              result.microsecondsPerStep, result.realTimeFactor, o.timingRepetitions,
-              o.timingRepetitions == 1 ? "" : "s");
-  std::printf("  consistency  mean NEES %.3g over %d estimated quantities\n", result.neesMean,
-              result.neesDimension);
-  const auto& h = result.health;
-  std::printf("  health       updates %ld, non-finite readings skipped %ld, covariance not PD %ld, "
-              "non-converged iterations %ld\n",
-              h.updates, h.skippedNonFinite, h.notPositiveDefinite, h.nonConvergedIterations);
-  if (result.diverged) {
-    std::printf("  status       diverged at step %lld: %s\n", static_cast<long long>(result.divergedAtStep),
-                result.message.c_str());
-    return kExitRunFailed;
-  }
-  std::printf("  status       ok\n");
-  return kExitOk;
+  return printEstimate(o, filterSensors, groundTruth, result, seed, path);
 }
 
 }  // namespace

@@ -64,17 +64,11 @@ std::string didYouMean(const std::string& word, const std::vector<std::string>& 
   return nearest.empty() ? "" : "; did you mean '" + nearest + "'?";
 }
 
-int run(int argc, char** argv) {
-  CLI::App app(
-      "mbobs " MBOBS_VERSION
-      ": state observers (Kalman filters) on multibody models. Models, sensors and filters "
-      "are plugins found at run time.",
-      "mbobs");
+/// The program's own options, help footer and error format; --plugins into `pluginFolders`.
+void configureMainApp(CLI::App& app, std::vector<std::string>& pluginFolders) {
   app.set_version_flag("--version", "mbobs " MBOBS_VERSION);
   app.require_subcommand(0, 1);  // none is reported below, with the commands available
   app.fallthrough();  // global options may also follow the subcommand
-
-  std::vector<std::string> pluginFolders;
   app.add_option("--plugins", pluginFolders,
                  "Folder to search for plugin libraries (*.so), ahead of $MBOBS_PLUGIN_PATH "
                  "and the installed and build-tree plugin folders; repeatable, the first "
@@ -94,7 +88,47 @@ int run(int argc, char** argv) {
   app.failure_message([](const CLI::App* parser, const CLI::Error& e) {
     return "mbobs: error: " + oneLine(e.what()) + " (see `" + helpCommand(*parser) + "`)\n";
   });
+}
 
+/// Reports an unknown command (the first extra argument, when no command was parsed), with a
+/// did-you-mean; true if there was one.
+bool reportUnknownCommand(const CLI::App& app, const std::vector<Command>& commands) {
+  const auto extras = app.remaining();
+  if (!app.get_subcommands().empty() || extras.empty() || extras.front().rfind('-', 0) == 0)
+    return false;
+  std::string names;
+  std::vector<std::string> list;
+  for (const auto& command : commands) {
+    names += (names.empty() ? "" : ", ") + command.app->get_name();
+    list.push_back(command.app->get_name());
+  }
+  reportError("unknown command '" + extras.front() + "'" + didYouMean(extras.front(), list) + "; commands: " +
+              names + " (see `mbobs --help`)");
+  return true;
+}
+
+/// Reports the arguments nobody took (an option's typo gets a did-you-mean); true if any.
+bool reportExtras(CLI::App& app) {
+  const auto extras = app.remaining();
+  if (extras.empty()) return false;
+  std::string list;
+  for (const auto& extra : extras) list += (list.empty() ? "'" : ", '") + extra + "'";
+  const std::string& first = extras.front();
+  const std::string option = first.substr(0, first.find('='));
+  const std::string suggestion = option.rfind("--", 0) == 0 ? didYouMean(option, longOptions(app)) : "";
+  reportError("unexpected argument" + std::string(extras.size() > 1 ? "s " : " ") + list + suggestion +
+              " (see `" + helpCommand(app) + "`)");
+  return true;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app(
+      "mbobs " MBOBS_VERSION
+      ": state observers (Kalman filters) on multibody models. Models, sensors and filters "
+      "are plugins found at run time.",
+      "mbobs");
+  std::vector<std::string> pluginFolders;
+  configureMainApp(app, pluginFolders);
   setCommandLine(argc, argv);
   const std::vector<Command> commands{addSimulateCommand(app), addEstimateCommand(app),
                                       addRunCommand(app),      addTuneCommand(app),
@@ -106,21 +140,6 @@ int run(int argc, char** argv) {
   // subcommand falls through to here and is reported below, as is an unknown command.
   app.allow_extras();
 
-  const auto unknownCommand = [&] {
-    const auto extras = app.remaining();
-    if (!app.get_subcommands().empty() || extras.empty() || extras.front().rfind('-', 0) == 0)
-      return false;
-    std::string names;
-    std::vector<std::string> list;
-    for (const auto& command : commands) {
-      names += (names.empty() ? "" : ", ") + command.app->get_name();
-      list.push_back(command.app->get_name());
-    }
-    reportError("unknown command '" + extras.front() + "'" + didYouMean(extras.front(), list) + "; commands: " +
-                names + " (see `mbobs --help`)");
-    return true;
-  };
-
   if (argc <= 1) {  // nothing asked: say what can be
     std::fputs(app.help().c_str(), stdout);
     return kExitOk;
@@ -129,22 +148,12 @@ int run(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // `mbobs frobnicate --help` is an unknown command, not a request for the main help.
-    if (e.get_exit_code() == 0 && unknownCommand()) return kExitBadInput;
+    if (e.get_exit_code() == 0 && reportUnknownCommand(app, commands)) return kExitBadInput;
     const int code = app.exit(e);  // prints help, the version or the error
     return code == 0 ? kExitOk : kExitBadInput;
   }
-  if (unknownCommand()) return kExitBadInput;
-  const auto extras = app.remaining();
-  if (!extras.empty()) {
-    std::string list;
-    for (const auto& extra : extras) list += (list.empty() ? "'" : ", '") + extra + "'";
-    const std::string& first = extras.front();
-    const std::string option = first.substr(0, first.find('='));
-    const std::string suggestion = option.rfind("--", 0) == 0 ? didYouMean(option, longOptions(app)) : "";
-    reportError("unexpected argument" + std::string(extras.size() > 1 ? "s " : " ") + list + suggestion +
-                " (see `" + helpCommand(app) + "`)");
-    return kExitBadInput;
-  }
+  if (reportUnknownCommand(app, commands)) return kExitBadInput;
+  if (reportExtras(app)) return kExitBadInput;
 
   // Prepend in reverse, so the first --plugins ends up searched first.
   auto& registry = mbobs::PluginRegistry::instance();
