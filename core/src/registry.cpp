@@ -170,26 +170,11 @@ std::vector<std::string> PluginRegistry::Impl::searchPaths() const {
   return unique;
 }
 
-const Entry& PluginRegistry::Impl::loadFile(const std::string& requested) {
-  const std::string file = canonicalFile(requested);
-  for (const auto& entry : entries)
-    if (entry.info.file == file) return entry;
+namespace {
 
-  std::error_code ec;
-  if (!fs::is_regular_file(fs::path(file), ec))
-    throw PluginError("plugin library '" + file + "' does not exist or is not a file");
-
-  boost::dll::shared_library loaded;
-  try {
-    loaded.load(boost::dll::fs::path(file),
-                boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
-  } catch (const std::exception& e) {
-    throw PluginError("cannot load plugin library '" + file + "': " + dlerrorText(e.what()));
-  }
-  // Keep it loaded whatever happens next: its static initializers have run.
-  libraries.push_back(std::move(loaded));
-  const auto& library = libraries.back();
-
+/// The descriptor a loaded library's entry point returns, checked (ABI first, then kind and
+/// name); PluginError naming `file` otherwise.
+const PluginDescriptor& checkedDescriptor(const boost::dll::shared_library& library, const std::string& file) {
   if (!library.has(kPluginEntryPointName))
     throw PluginError("'" + file + "' is not an mbobs plugin: it has no '" +
                       std::string(kPluginEntryPointName) +
@@ -226,7 +211,11 @@ const Entry& PluginRegistry::Impl::loadFile(const std::string& requested) {
                       std::to_string(kindValue));
   if (descriptor->name == nullptr || *descriptor->name == '\0')
     throw PluginError("plugin library '" + file + "': its descriptor has no name");
+  return *descriptor;
+}
 
+/// The registry's entry for `descriptor` from `file`, its parameter table and factory checked.
+Entry entryFor(const PluginDescriptor* descriptor, const std::string& file) {
   Entry entry;
   entry.descriptor = descriptor;
   entry.info.kind = descriptor->kind;
@@ -246,7 +235,32 @@ const Entry& PluginRegistry::Impl::loadFile(const std::string& requested) {
     throw PluginError("plugin '" + entry.info.name + "' in '" + file + "' is a " +
                       toString(entry.info.kind) + " plugin without a " +
                       toString(entry.info.kind) + " factory");
+  return entry;
+}
 
+}  // namespace
+
+const Entry& PluginRegistry::Impl::loadFile(const std::string& requested) {
+  const std::string file = canonicalFile(requested);
+  for (const auto& entry : entries)
+    if (entry.info.file == file) return entry;
+
+  std::error_code ec;
+  if (!fs::is_regular_file(fs::path(file), ec))
+    throw PluginError("plugin library '" + file + "' does not exist or is not a file");
+
+  boost::dll::shared_library loaded;
+  try {
+    loaded.load(boost::dll::fs::path(file),
+                boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
+  } catch (const std::exception& e) {
+    throw PluginError("cannot load plugin library '" + file + "': " + dlerrorText(e.what()));
+  }
+  // Keep it loaded whatever happens next: its static initializers have run.
+  libraries.push_back(std::move(loaded));
+  const auto& library = libraries.back();
+
+  Entry entry = entryFor(&checkedDescriptor(library, file), file);
   for (const auto& other : entries)
     if (other.info.kind == entry.info.kind && other.info.name == entry.info.name)
       throw PluginError("'" + file + "' provides " + toString(entry.info.kind) + " plugin '" +
