@@ -54,61 +54,58 @@ std::string missingShards(const std::map<int, std::string>& seen, int count) {
   return list;
 }
 
-}  // namespace
-
-MergedStudy mergeShards(const std::vector<ShardDocuments>& documents) {
-  if (documents.empty()) throw InputError("merge: give the shard folders to merge");
-  MergedStudy merged;
+/// What the shards read so far agree on: the experiment, the shard count, the indices taken.
+struct ShardAgreement {
   const json* experiment = nullptr;
   std::map<int, std::string> seen;  // shard index → folder
   int count = 0;
-  const std::string& first = documents.front().name;
-  for (const auto& d : documents) {
-    const Where manifestAt{(d.folder / "manifest.json").string(), ""};
-    const Where resultsAt{(d.folder / "results.json").string(), ""};
-    checkManifest(d.manifest, manifestAt);
-    requireObject(d.results, resultsAt, "an object (the results mbobs run writes)");
-    const json& runs = requireArray(require(d.results, resultsAt, "runs", "the runs"), resultsAt.child("runs"),
-                                    "an array of runs", false);
-    ShardFolder shard;
-    shard.folder = d.folder;
-    shard.manifest = d.manifest;
-    const bool referenceTuning = optionalBoolean(d.manifest, manifestAt, "reference_tuning", false);
-    if (experiment == nullptr) {
-      experiment = &d.manifest["experiment"];
-      merged.experiment = parseExperiment(*experiment, manifestAt.file + " (resolved experiment)");
-      merged.referenceTuning = referenceTuning;
-    } else {
-      if (d.manifest["experiment"] != *experiment)
-        throw InputError("merge: '" + d.name + "' is not a shard of the same experiment as '" + first +
-                         "' (their resolved experiments in manifest.json differ)");
-      if (referenceTuning != merged.referenceTuning)
-        throw InputError("merge: '" + d.name + "' was run " + (merged.referenceTuning ? "without" : "with") +
-                         " --reference-tuning, unlike '" + first + "'");
-    }
-    if (!readBoolean(require(d.results, resultsAt, "complete", "true or false"), resultsAt.child("complete")))
-      throw InputError("merge: '" + d.name + "' is incomplete (that run was interrupted); run its shard again");
-    shard.shard = readShardKey(d.results, resultsAt);
-    if (shard.shard.whole() && documents.size() > 1)
-      throw InputError("merge: '" + d.name + "' holds a whole study, not a shard (run with --shard K/N)");
-    if (count == 0) count = shard.shard.count;
-    if (shard.shard.count != count)
-      throw InputError("merge: '" + d.name + "' is shard " + shard.shard.text() + ", the others are of " +
-                       std::to_string(count));
-    if (seen.count(shard.shard.index))
-      throw InputError("merge: '" + d.name + "' and '" + seen[shard.shard.index] + "' are both shard " +
-                       shard.shard.text());
-    seen[shard.shard.index] = d.name;
-    for (std::size_t i = 0; i < runs.size(); ++i)
-      shard.runs.push_back(runFromJson(runs[i], resultsAt.file, "/runs/" + std::to_string(i)));
-    merged.shards.push_back(std::move(shard));
-  }
-  if (seen.size() < static_cast<std::size_t>(count))
-    throw InputError("merge: shard" + std::string(count - seen.size() > 1 ? "s " : " ") + missingShards(seen, count) +
-                     " missing");
-  std::sort(merged.shards.begin(), merged.shards.end(),
-            [](const ShardFolder& a, const ShardFolder& b) { return a.shard.index < b.shard.index; });
+  std::string first;  // the first folder's name, for the messages
+};
 
+/// One shard folder read and checked against the others (`agreed`); the first sets the experiment.
+ShardFolder readShardFolder(const ShardDocuments& d, bool several, ShardAgreement& agreed, MergedStudy& merged) {
+  const Where manifestAt{(d.folder / "manifest.json").string(), ""};
+  const Where resultsAt{(d.folder / "results.json").string(), ""};
+  checkManifest(d.manifest, manifestAt);
+  requireObject(d.results, resultsAt, "an object (the results mbobs run writes)");
+  const json& runs = requireArray(require(d.results, resultsAt, "runs", "the runs"), resultsAt.child("runs"),
+                                  "an array of runs", false);
+  ShardFolder shard;
+  shard.folder = d.folder;
+  shard.manifest = d.manifest;
+  const bool referenceTuning = optionalBoolean(d.manifest, manifestAt, "reference_tuning", false);
+  if (agreed.experiment == nullptr) {
+    agreed.experiment = &d.manifest["experiment"];
+    merged.experiment = parseExperiment(*agreed.experiment, manifestAt.file + " (resolved experiment)");
+    merged.referenceTuning = referenceTuning;
+  } else {
+    if (d.manifest["experiment"] != *agreed.experiment)
+      throw InputError("merge: '" + d.name + "' is not a shard of the same experiment as '" + agreed.first +
+                       "' (their resolved experiments in manifest.json differ)");
+    if (referenceTuning != merged.referenceTuning)
+      throw InputError("merge: '" + d.name + "' was run " + (merged.referenceTuning ? "without" : "with") +
+                       " --reference-tuning, unlike '" + agreed.first + "'");
+  }
+  if (!readBoolean(require(d.results, resultsAt, "complete", "true or false"), resultsAt.child("complete")))
+    throw InputError("merge: '" + d.name + "' is incomplete (that run was interrupted); run its shard again");
+  shard.shard = readShardKey(d.results, resultsAt);
+  if (shard.shard.whole() && several)
+    throw InputError("merge: '" + d.name + "' holds a whole study, not a shard (run with --shard K/N)");
+  if (agreed.count == 0) agreed.count = shard.shard.count;
+  if (shard.shard.count != agreed.count)
+    throw InputError("merge: '" + d.name + "' is shard " + shard.shard.text() + ", the others are of " +
+                     std::to_string(agreed.count));
+  if (agreed.seen.count(shard.shard.index))
+    throw InputError("merge: '" + d.name + "' and '" + agreed.seen[shard.shard.index] + "' are both shard " +
+                     shard.shard.text());
+  agreed.seen[shard.shard.index] = d.name;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    shard.runs.push_back(runFromJson(runs[i], resultsAt.file, "/runs/" + std::to_string(i)));
+  return shard;
+}
+
+/// Every run of the shards at its place in the experiment's grid, each exactly once.
+void placeRuns(MergedStudy& merged) {
   const auto grid = expandGrid(merged.experiment);
   std::vector<bool> have(grid.size(), false);
   merged.runs.resize(grid.size());
@@ -138,6 +135,23 @@ MergedStudy mergeShards(const std::vector<ShardDocuments>& documents) {
   for (std::size_t i = 0; i < have.size(); ++i)
     if (!have[i]) throw InputError("merge: run " + std::to_string(i) + " of the grid is in no shard");
   merged.timing = parallel ? "parallel" : "sequential";
+}
+
+}  // namespace
+
+MergedStudy mergeShards(const std::vector<ShardDocuments>& documents) {
+  if (documents.empty()) throw InputError("merge: give the shard folders to merge");
+  MergedStudy merged;
+  ShardAgreement agreed;
+  agreed.first = documents.front().name;
+  for (const auto& d : documents) merged.shards.push_back(readShardFolder(d, documents.size() > 1, agreed, merged));
+  const int count = agreed.count;
+  if (agreed.seen.size() < static_cast<std::size_t>(count))
+    throw InputError("merge: shard" + std::string(count - agreed.seen.size() > 1 ? "s " : " ") +
+                     missingShards(agreed.seen, count) + " missing");
+  std::sort(merged.shards.begin(), merged.shards.end(),
+            [](const ShardFolder& a, const ShardFolder& b) { return a.shard.index < b.shard.index; });
+  placeRuns(merged);
   return merged;
 }
 
