@@ -227,8 +227,16 @@ private:
   void readHeader(std::string_view line) {
     lines_.checkColumns(line);
     const std::vector<std::string_view> cells = split(line);
+    refuseHeaderless(line, cells);
+    const auto fieldOf = readColumnNames(cells);
+    assignRules(cells, fieldOf);
+    table_.values_.assign(cells.size(), {});
+    table_.mask_.assign(cells.size(), {});
+  }
 
-    // A first line of numbers: the header is missing (a table written without one).
+  /// A first line of numbers (the header is missing), or one cell holding ';' or tabs (another
+  /// separator).
+  void refuseHeaderless(std::string_view line, const std::vector<std::string_view>& cells) const {
     bool allNumbers = true;
     for (const auto cell : cells) {
       double x = 0.0;
@@ -240,7 +248,11 @@ private:
     if (cells.size() == 1 && (cells[0].find(';') != std::string_view::npos || cells[0].find('\t') != std::string_view::npos))
       failLine(1, "expected columns separated by ',', got one column " + quote(cells[0]) +
                       " (is the file separated by ';' or tabs?)");
+  }
 
+  /// The header's names into table_.names_, each printable, unquoted and given once; returns
+  /// name → field (from 1).
+  std::unordered_map<std::string_view, std::size_t> readColumnNames(const std::vector<std::string_view>& cells) {
     std::unordered_map<std::string_view, std::size_t> fieldOf;
     for (std::size_t i = 0; i < cells.size(); ++i) {
       const std::string_view name = cells[i];
@@ -258,8 +270,13 @@ private:
         failField(1, field, "column '" + shownName(name) + "' given twice (also field " + toString(it->second) + ")");
       table_.names_.emplace_back(name);
     }
+    return fieldOf;
+  }
 
-    // Every column of the schema: where it is, and what its cells may hold.
+  /// Every column of the schema: where it is, and what its cells may hold; a required one
+  /// missing, or an unknown one (unless extra columns are allowed), refused with a did-you-mean.
+  void assignRules(const std::vector<std::string_view>& cells,
+                   const std::unordered_map<std::string_view, std::size_t>& fieldOf) {
     rules_.assign(cells.size(), ColumnRule{});
     std::vector<bool> known(cells.size(), false);
     auto locate = [&](const std::string& name, bool required, const std::string& meaning) -> std::size_t {
@@ -303,8 +320,6 @@ private:
       message += " (expected columns: " + listNames(all) + ")";
       failField(1, i + 1, message);
     }
-    table_.values_.assign(cells.size(), {});
-    table_.mask_.assign(cells.size(), {});
   }
 
   void readRows() {

@@ -52,12 +52,8 @@ const nlohmann::json& objectValue(JsonReader& r, const std::string& key) {
   return v;
 }
 
-}  // namespace
-
-VehicleParameters VehicleParameters::fromJson(const nlohmann::json& j, const std::string& location) {
-  JsonReader r(j, location);
-  r.declare(kVehicleParameters);
-  VehicleParameters p;
+/// The chassis: mass, inertia, wheelbase and CG position.
+void readBody(JsonReader& r, VehicleParameters& p) {
   p.chassisMass = r.positiveNumber("chassis_mass_kg", p.chassisMass);
   p.chassisInertia = fixedArray(r, "chassis_inertia_kg_m2", p.chassisInertia);
   {
@@ -77,6 +73,10 @@ VehicleParameters VehicleParameters::fromJson(const nlohmann::json& j, const std
   if (!(p.cgToFrontAxle < p.wheelbase))
     throw InputError(r.locationOf("cg_to_front_axle_m") + ": expected less than the wheelbase (" +
                      text(p.wheelbase) + " m), got " + text(p.cgToFrontAxle));
+}
+
+/// Track, CG height, wheels and suspension.
+void readWheelsAndSuspension(JsonReader& r, VehicleParameters& p) {
   p.track = perAxle(r, "track_m", p.track);
   requirePositive(r, "track_m", p.track);
   p.cgHeight = r.positiveNumber("cg_height_m", p.cgHeight);
@@ -93,12 +93,20 @@ VehicleParameters VehicleParameters::fromJson(const nlohmann::json& j, const std
     p.preloadGiven = true;
     p.suspensionPreload = perAxle(r, "suspension_preload_N", p.suspensionPreload);
   }
+}
+
+/// The tyres' radial spring and damper, their force models, slip and rolling resistance.
+void readTyres(JsonReader& r, VehicleParameters& p) {
   p.tyreRadialStiffness = r.positiveNumber("tyre_radial_stiffness_N_m", p.tyreRadialStiffness);
   p.tyreRadialDamping = r.nonNegativeNumber("tyre_radial_damping_N_s_m", p.tyreRadialDamping);
   if (r.has("tyre")) p.tyre = objectValue(r, "tyre");
   if (r.has("tyre_rear")) p.tyreRear = objectValue(r, "tyre_rear");
   p.slipLowSpeed = r.positiveNumber("slip_low_speed_m_s", p.slipLowSpeed);
   p.rollingResistance = r.nonNegativeNumber("rolling_resistance_coefficient", p.rollingResistance);
+}
+
+/// Brakes, the drive's split and the feed-forward's slip limit.
+void readBrakesAndDrive(JsonReader& r, VehicleParameters& p) {
   p.brakePadFriction = r.nonNegativeNumber("brake_pad_friction", p.brakePadFriction);
   p.brakePistonArea = r.nonNegativeNumber("brake_piston_area_m2", p.brakePistonArea);
   p.brakeDiscRadius = r.nonNegativeNumber("brake_disc_radius_m", p.brakeDiscRadius);
@@ -112,6 +120,10 @@ VehicleParameters VehicleParameters::fromJson(const nlohmann::json& j, const std
                      text(p.driveFrontShare));
   p.feedforwardSlipLimit = r.nonNegativeNumber("feedforward_slip_limit", p.feedforwardSlipLimit);
   p.wheelSpeedRegularization = r.positiveNumber("wheel_speed_regularization_rad_s", p.wheelSpeedRegularization);
+}
+
+/// Air, gravity, steering, the maneuver, the terrain and the initial state.
+void readSurroundingsAndStart(JsonReader& r, VehicleParameters& p) {
   p.airDensity = r.nonNegativeNumber("air_density_kg_m3", p.airDensity);
   p.dragCoefficient = r.nonNegativeNumber("drag_coefficient", p.dragCoefficient);
   p.frontalArea = r.nonNegativeNumber("frontal_area_m2", p.frontalArea);
@@ -130,6 +142,19 @@ VehicleParameters VehicleParameters::fromJson(const nlohmann::json& j, const std
   p.initialSpeed = r.number("initial_speed_m_s", p.initialSpeed);
   p.initialPosition = fixedArray(r, "initial_position_m", p.initialPosition);
   p.initialYaw = r.number("initial_yaw_rad", p.initialYaw);
+}
+
+}  // namespace
+
+VehicleParameters VehicleParameters::fromJson(const nlohmann::json& j, const std::string& location) {
+  JsonReader r(j, location);
+  r.declare(kVehicleParameters);
+  VehicleParameters p;
+  readBody(r, p);
+  readWheelsAndSuspension(r, p);
+  readTyres(r, p);
+  readBrakesAndDrive(r, p);
+  readSurroundingsAndStart(r, p);
   r.finish();
   return p;
 }

@@ -210,6 +210,71 @@ json runToJson(const RunResult& r) {
   return run;
 }
 
+namespace {
+
+/// "cost": µs per step, real-time factor, repetitions, concurrency.
+void readRunCost(const json& run, const Where& where, RunResult& r) {
+  const Where costAt = where.child("cost");
+  const json& cost = member(run, where, "cost");
+  r.usPerStep = readOptionalNumber(cost, costAt, "us_per_step");
+  r.realTimeFactor = readOptionalNumber(cost, costAt, "real_time_factor");
+  r.timingRepetitions = static_cast<int>(readInteger(member(cost, costAt, "timing_repetitions"),
+                                                     costAt.child("timing_repetitions"), 0, kMaxIndex,
+                                                     "a non-negative integer"));
+  r.timedConcurrently = readBoolean(member(cost, costAt, "concurrent"), costAt.child("concurrent"));
+}
+
+/// "consistency": NEES and NIS.
+void readRunConsistency(const json& run, const Where& where, RunResult& r) {
+  const Where consistencyAt = where.child("consistency");
+  const json& consistency = member(run, where, "consistency");
+  r.neesMean = readOptionalNumber(consistency, consistencyAt, "nees_mean");
+  r.neesDimension = static_cast<int>(readInteger(member(consistency, consistencyAt, "nees_dimension"),
+                                                 consistencyAt.child("nees_dimension"), 0, kMaxIndex,
+                                                 "a non-negative integer"));
+  r.nisMean = readOptionalNumber(consistency, consistencyAt, "nis_mean");
+  if (find(consistency, "nis_channels") != nullptr)
+    r.nisChannels = readNumber(consistency["nis_channels"], consistencyAt.child("nis_channels"), "a number");
+}
+
+/// "health": the filter's counters.
+void readRunHealth(const json& run, const Where& where, RunResult& r) {
+  const Where healthAt = where.child("health");
+  const json& health = member(run, where, "health");
+  r.health.updates = readCount(health, healthAt, "updates");
+  r.health.skippedNonFinite = readCount(health, healthAt, "skipped_non_finite");
+  r.health.notPositiveDefinite = readCount(health, healthAt, "not_positive_definite");
+  r.health.nonConvergedIterations = readCount(health, healthAt, "non_converged_iterations");
+  r.health.gated = readCount(health, healthAt, "gated");
+}
+
+/// The outputs' RMSE, under the key the status calls for (the other one null or absent).
+void readRunOutputs(const json& run, const Where& where, const std::string& status, RunResult& r) {
+  const bool diverged = r.status == RunStatus::diverged;
+  const char* outputsKey = diverged ? "outputs_rmse_until_divergence" : "outputs_rmse";
+  if (find(run, "outputs_rmse") != nullptr)
+    requireNull(run, where, diverged ? "outputs_rmse" : "outputs_rmse_until_divergence", status);
+  if (const json* outputs = find(run, outputsKey); outputs != nullptr && !outputs->is_null()) {
+    const Where outputsAt = where.child(outputsKey);
+    requireObject(*outputs, outputsAt, "an object of outputs or null");
+    for (const auto& item : outputs->items()) {
+      r.outputNames.push_back(item.key());
+      r.outputsRmse.push_back(numberOrNan(item.value(), outputsAt.child(item.key()), "filter"));
+      r.outputsUncorrectedRmse.push_back(numberOrNan(item.value(), outputsAt.child(item.key()), "uncorrected"));
+    }
+  }
+}
+
+/// "files": the history CSV and the plot, relative to the results folder.
+void readRunFiles(const json& run, const Where& where, RunResult& r) {
+  const Where filesAt = where.child("files");
+  const json& files = member(run, where, "files");
+  r.historyFile = relativeFile(member(files, filesAt, "history"), filesAt.child("history"), "runs");
+  r.plotFile = relativeFile(member(files, filesAt, "plot"), filesAt.child("plot"), "plots");
+}
+
+}  // namespace
+
 RunResult runFromJson(const json& run, const std::string& file, const std::string& path) {
   const Where where{file, path};
   requireObject(run, where, "an object (a run as mbobs run writes it)");
@@ -241,52 +306,17 @@ RunResult runFromJson(const json& run, const std::string& file, const std::strin
   requireNull(run, where, diverged ? "rmse" : "rmse_until_divergence", status);
   r.rmse = figuresFromJson(run, where, rmseKey, &r.dofNames);
   r.uncorrectedRmse = figuresFromJson(run, where, "uncorrected_rmse", nullptr);
-  const Where costAt = where.child("cost");
-  const json& cost = member(run, where, "cost");
-  r.usPerStep = readOptionalNumber(cost, costAt, "us_per_step");
-  r.realTimeFactor = readOptionalNumber(cost, costAt, "real_time_factor");
-  r.timingRepetitions = static_cast<int>(readInteger(member(cost, costAt, "timing_repetitions"),
-                                                     costAt.child("timing_repetitions"), 0, kMaxIndex,
-                                                     "a non-negative integer"));
-  r.timedConcurrently = readBoolean(member(cost, costAt, "concurrent"), costAt.child("concurrent"));
-  const Where consistencyAt = where.child("consistency");
-  const json& consistency = member(run, where, "consistency");
-  r.neesMean = readOptionalNumber(consistency, consistencyAt, "nees_mean");
-  r.neesDimension = static_cast<int>(readInteger(member(consistency, consistencyAt, "nees_dimension"),
-                                                 consistencyAt.child("nees_dimension"), 0, kMaxIndex,
-                                                 "a non-negative integer"));
-  r.nisMean = readOptionalNumber(consistency, consistencyAt, "nis_mean");
-  if (find(consistency, "nis_channels") != nullptr)
-    r.nisChannels = readNumber(consistency["nis_channels"], consistencyAt.child("nis_channels"), "a number");
-  const Where healthAt = where.child("health");
-  const json& health = member(run, where, "health");
-  r.health.updates = readCount(health, healthAt, "updates");
-  r.health.skippedNonFinite = readCount(health, healthAt, "skipped_non_finite");
-  r.health.notPositiveDefinite = readCount(health, healthAt, "not_positive_definite");
-  r.health.nonConvergedIterations = readCount(health, healthAt, "non_converged_iterations");
-  r.health.gated = readCount(health, healthAt, "gated");
-  const char* outputsKey = diverged ? "outputs_rmse_until_divergence" : "outputs_rmse";
-  if (find(run, "outputs_rmse") != nullptr)
-    requireNull(run, where, diverged ? "outputs_rmse" : "outputs_rmse_until_divergence", status);
-  if (const json* outputs = find(run, outputsKey); outputs != nullptr && !outputs->is_null()) {
-    const Where outputsAt = where.child(outputsKey);
-    requireObject(*outputs, outputsAt, "an object of outputs or null");
-    for (const auto& item : outputs->items()) {
-      r.outputNames.push_back(item.key());
-      r.outputsRmse.push_back(numberOrNan(item.value(), outputsAt.child(item.key()), "filter"));
-      r.outputsUncorrectedRmse.push_back(numberOrNan(item.value(), outputsAt.child(item.key()), "uncorrected"));
-    }
-  }
+  readRunCost(run, where, r);
+  readRunConsistency(run, where, r);
+  readRunHealth(run, where, r);
+  readRunOutputs(run, where, status, r);
   r.scored = !run[rmseKey].is_null() || r.status == RunStatus::failed;
   const json& step = member(run, where, "diverged_at_step");
   r.divergedAtStep = step.is_null() ? -1
                                     : readInteger(step, where.child("diverged_at_step"), 0, kMaxCount,
                                                   "null or a step (a non-negative integer)");
   r.message = readText(run, where, "message");
-  const Where filesAt = where.child("files");
-  const json& files = member(run, where, "files");
-  r.historyFile = relativeFile(member(files, filesAt, "history"), filesAt.child("history"), "runs");
-  r.plotFile = relativeFile(member(files, filesAt, "plot"), filesAt.child("plot"), "plots");
+  readRunFiles(run, where, r);
   return r;
 }
 
