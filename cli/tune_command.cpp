@@ -98,7 +98,7 @@ void printProgress(const TuneSearchResult& search, int budget, bool terminal) {
 
 /// The held-out figure of `values`, unless interrupted (then absent).
 std::optional<TuneEvaluation> heldOut(TuneEvaluator& evaluator, const TunePlan& plan, const std::vector<double>& values,
-                                      const std::atomic<bool>& interrupted, const nlohmann::json* base = nullptr) {
+                                      const std::atomic<bool>& interrupted, const TuningOverride* base = nullptr) {
   if (plan.heldOutRuns.empty() || interrupted.load()) return std::nullopt;
   auto e = evaluator.evaluate(values, plan.heldOutRuns, base);
   if (!e.complete) return std::nullopt;
@@ -190,13 +190,14 @@ void scoreOutcome(TuneOutcome& outcome, TuneEvaluator& evaluator, const std::ato
   const auto& search = *outcome.search;
   for (const auto& p : plan.parameters) outcome.start.push_back(p.start);
   outcome.found = search.history.empty() ? outcome.start : search.history[search.best].evaluation.values;
-  outcome.parameters = evaluator.parametersJson(outcome.found);
+  outcome.foundOverride = evaluator.overrideOf(outcome.found);
+  outcome.parameters = outcome.foundOverride.parameters;
   outcome.sensors = evaluator.sensorsJson(outcome.found);
   if (!search.complete) return;
   outcome.heldOutBefore = heldOut(evaluator, plan, outcome.start, interrupted);
   outcome.heldOutAfter = heldOut(evaluator, plan, outcome.found, interrupted);
   if (plan.overrideValues)
-    outcome.heldOutOverride = heldOut(evaluator, plan, *plan.overrideValues, interrupted, &plan.overrideParameters);
+    outcome.heldOutOverride = heldOut(evaluator, plan, *plan.overrideValues, interrupted, &plan.handFound);
 }
 
 int tune(const TuneCommandOptions& o) {

@@ -299,7 +299,7 @@ FilterEntry readFilter(const json& value, const Where& where, const std::vector<
       const Where o = at.child(i);
       const json& item = (*overrides)[i];
       requireObject(item, o, "an override {\"sensor_sets\": [...], \"parameters\": {...}, \"note\": ...}");
-      checkKeys(item, o, {"sensor_sets", "parameters", "note"});
+      checkKeys(item, o, {"sensor_sets", "parameters", "std_scale", "note"});
       TuningOverride override;
       override.path = o.path;
       override.sensorSets = readSetNames(require(item, o, "sensor_sets", "an array of sensor-set names"),
@@ -313,8 +313,15 @@ FilterEntry readFilter(const json& value, const Where& where, const std::vector<
           o.child("sensor_sets").child(k).fail("the filter does not run on sensor set \"" + name +
                                                "\" (see its \"sensor_sets\")");
       }
-      override.parameters = requireObject(require(item, o, "parameters", "an object of filter parameters"),
-                                          o.child("parameters"), "an object of filter parameters");
+      if (const json* scales = find(item, "std_scale")) {
+        const Where scaleAt = o.child("std_scale");
+        requireObject(*scales, scaleAt, "an object {\"<sensor label>\": κ, ...}");
+        for (const auto& scale : scales->items())
+          override.stdScale[scale.key()] = readStdScale(scale.value(), scaleAt.child(scale.key()));
+      }
+      if (override.stdScale.empty() || find(item, "parameters") != nullptr)
+        override.parameters = requireObject(require(item, o, "parameters", "an object of filter parameters, or a \"std_scale\""),
+                                            o.child("parameters"), "an object of filter parameters");
       override.note = optionalString(item, o, "note");
       entry.overrides.push_back(std::move(override));
     }
@@ -493,6 +500,24 @@ std::vector<std::string> readSensorSets(const json& document, const Where& root,
   return setNames;
 }
 
+/// Every label of an override's "std_scale" names a sensor of each of its sets.
+void checkOverrideScales(const FilterEntry& filter, const std::vector<SensorSetEntry>& sets, const std::string& file) {
+  for (const auto& o : filter.overrides)
+    for (const auto& [label, scale] : o.stdScale)
+      for (const auto& name : o.sensorSets) {
+        const auto set = std::find_if(sets.begin(), sets.end(), [&](const SensorSetEntry& s) { return s.name == name; });
+        std::vector<std::string> labels;
+        for (const auto& sensor : set->sensors) labels.push_back(sensor.label);
+        if (std::find(labels.begin(), labels.end(), label) != labels.end()) continue;
+        std::string list;
+        for (const auto& l : labels) list += (list.empty() ? "\"" : ", \"") + l + "\"";
+        const std::string nearest = JsonReader::nearest(label, labels);
+        Where{file, o.path + "/std_scale"}.fail("expected the label of a sensor of set \"" + name + "\" (" + list +
+                                                "), got \"" + label + "\"" +
+                                                (nearest.empty() ? "" : "; did you mean \"" + nearest + "\"?"));
+      }
+}
+
 /// "filters", named apart, each on sensor sets of `setNames`.
 void readFilters(const json& document, const Where& root, const std::vector<std::string>& setNames, Experiment& e) {
   const Where filtersAt = root.child("filters");
@@ -501,6 +526,7 @@ void readFilters(const json& document, const Where& root, const std::vector<std:
   std::set<std::string> filterNames;
   for (std::size_t i = 0; i < filters.size(); ++i) {
     e.filters.push_back(readFilter(filters[i], filtersAt.child(i), setNames, e.directory));
+    checkOverrideScales(e.filters.back(), e.sensorSets, root.file);
     if (!filterNames.insert(e.filters.back().name).second)
       filtersAt.child(i).fail("expected a filter \"name\" no other filter has, got \"" +
                               e.filters.back().name + "\" (give each entry of the same plugin its own \"name\")");
@@ -647,6 +673,8 @@ json Experiment::toJson() const {
       json overrides = json::array();
       for (const auto& o : f.overrides) {
         json entry = {{"sensor_sets", o.sensorSets}, {"parameters", o.parameters}};
+        for (const auto& [label, scale] : o.stdScale)
+          entry["std_scale"][label] = scale.size() == 1 ? json(scale[0]) : json(scale);
         if (!o.note.empty()) entry["note"] = o.note;
         overrides.push_back(entry);
       }

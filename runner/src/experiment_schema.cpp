@@ -72,10 +72,14 @@ json sensorEntry(const std::vector<PluginInfo>& plugins) {
 }
 
 json filterEntry(const std::vector<PluginInfo>& plugins) {
-  const json override = object({{"sensor_sets", arrayOf(text("a sensor set's name"))},
+  json override = object({{"sensor_sets", arrayOf(text("a sensor set's name"))},
                                 {"parameters", {{"type", "object"}}},
+                                {"std_scale", {{"type", "object"},
+                                               {"description", "κ per sensor label for this filter on these sets "
+                                                               "(a number > 0 or one per channel)"}}},
                                 {"note", text("why")}},
-                               {"sensor_sets", "parameters"});
+                               {"sensor_sets"});
+  override["anyOf"] = json::array({json{{"required", {"parameters"}}}, json{{"required", {"std_scale"}}}});
   json entry = object({{"name", text("the filter's name in the tables (default: the plugin's)")},
                        {"plugin", text("the filter plugin's name (mbobs plugins)")},
                        {"parameters", {{"type", "object"}}},

@@ -171,31 +171,47 @@ void setGates(Setup& setup, const Eigen::VectorXd& gate, const Where& where) {
 
 FilterSetup StudyFactory::filterSetup(const Model& filterModel, const SensorSet& filterSensors, int filter,
                                       int set) const {
-  const Eigen::VectorXd kappa = stdScale(filterSensors, set);
+  const Eigen::VectorXd kappa = stdScale(filterSensors, set, filter);
   FilterSetup setup = makeFilterSetup(filterModel, filterSensors, kappa, experiment_.dt, filterParameters(filter, set));
   setGates(setup, gateChi2(filterSensors, set),
            Where{experiment_.file, experiment_.sensorSets[static_cast<std::size_t>(set)].path});
   return setup;
 }
 
-Eigen::VectorXd StudyFactory::stdScale(const SensorSet& sensors, int set) const {
+namespace {
+
+/// κ `scale` (1 value or one per channel) into the `d` channels of kappa from `offset`; `where`
+/// names it in the error.
+void placeScale(const std::vector<double>& scale, int offset, int d, Eigen::VectorXd& kappa, const Where& where) {
+  if (scale.size() == 1) {
+    kappa.segment(offset, d).setConstant(scale[0]);
+  } else if (static_cast<int>(scale.size()) == d) {
+    for (int c = 0; c < d; ++c) kappa[offset + c] = scale[static_cast<std::size_t>(c)];
+  } else {
+    where.fail((d == 1 ? std::string("expected 1 value (the sensor has 1 channel)")
+                       : "expected 1 value or " + std::to_string(d) + " (the sensor has " + std::to_string(d) + " channels)") +
+               ", got " + std::to_string(scale.size()) + " values");
+  }
+}
+
+}  // namespace
+
+Eigen::VectorXd StudyFactory::stdScale(const SensorSet& sensors, int set, int filter) const {
   const auto& entry = experiment_.sensorSets[static_cast<std::size_t>(set)];
+  const TuningOverride* tuning =
+      filter < 0 || referenceTuning_ ? nullptr
+                                     : experiment_.filters[static_cast<std::size_t>(filter)].overrideFor(entry.name);
   Eigen::VectorXd kappa = Eigen::VectorXd::Ones(sensors.dimension());
   for (std::size_t k = 0; k < entry.sensors.size() && k < sensors.size(); ++k) {
-    const auto& scale = entry.sensors[k].stdScale;
-    const int d = sensors[k].dimension();
-    const int offset = sensors.offset(k);
-    if (scale.empty()) continue;
-    if (scale.size() == 1) {
-      kappa.segment(offset, d).setConstant(scale[0]);
-    } else if (static_cast<int>(scale.size()) == d) {
-      for (int c = 0; c < d; ++c) kappa[offset + c] = scale[static_cast<std::size_t>(c)];
-    } else {
-      Where{experiment_.file, entry.sensors[k].path + "/std_scale"}.fail(
-          (d == 1 ? std::string("expected 1 value (the sensor has 1 channel)")
-                  : "expected 1 value or " + std::to_string(d) + " (the sensor has " + std::to_string(d) + " channels)") +
-          ", got " + std::to_string(scale.size()) + " values");
-    }
+    const auto& sensor = entry.sensors[k];
+    const std::vector<double>* scale = &sensor.stdScale;
+    Where where{experiment_.file, sensor.path + "/std_scale"};
+    if (tuning != nullptr)
+      if (const auto own = tuning->stdScale.find(sensor.label); own != tuning->stdScale.end()) {
+        scale = &own->second;
+        where.path = tuning->path + "/std_scale/" + escapePointer(sensor.label);
+      }
+    if (!scale->empty()) placeScale(*scale, sensors.offset(k), sensors[k].dimension(), kappa, where);
   }
   return kappa;
 }
@@ -244,6 +260,7 @@ void validateOnModel(const StudyFactory& factory, const Model& truth, int m, int
     for (std::size_t f = 0; f < e.filters.size(); ++f) {
       const auto& filter = e.filters[f];
       if (!filter.runsOn(set.name) || factory.modelSlot(static_cast<int>(f)) != slot) continue;
+      factory.stdScale(filterSensors, static_cast<int>(s), static_cast<int>(f));
       const bool tuned = factory.tuned(static_cast<int>(f), static_cast<int>(s));
       const auto parameters = factory.filterParameters(static_cast<int>(f), static_cast<int>(s));
       const std::string parametersPath =

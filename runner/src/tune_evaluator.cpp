@@ -1,5 +1,5 @@
 // One parameter vector of `mbobs tune` → its objective: the values written into a copy of the
-// experiment (an override of the filter on the set, the sensors' std_scale), the runs carried
+// experiment (an override of the filter on the set, with the sensors' std_scale), the runs carried
 // out by a StudySession that keeps the ground truth, and the per-run scores reduced in the
 // order of the runs, so that the figure does not depend on the number of threads.
 #include <algorithm>
@@ -24,10 +24,17 @@ TuneEvaluator::TuneEvaluator(const Experiment& experiment, const TunePlan& plan,
     : state_(std::make_unique<State>(experiment, plan, jobs, cancel)) {}
 TuneEvaluator::~TuneEvaluator() = default;
 
-nlohmann::json TuneEvaluator::parametersJson(const std::vector<double>& values, const nlohmann::json* base) const {
-  nlohmann::json out = base != nullptr ? *base : state_->plan.startParameters;
-  for (std::size_t i = 0; i < values.size(); ++i)
-    if (state_->plan.parameters[i].sensor < 0) out[state_->plan.parameters[i].key] = values[i];
+TuningOverride TuneEvaluator::overrideOf(const std::vector<double>& values, const TuningOverride* base) const {
+  const TunePlan& plan = state_->plan;
+  const auto& set = state_->experiment.sensorSets[static_cast<std::size_t>(plan.sensorSet)];
+  TuningOverride out = base != nullptr ? *base : plan.start;
+  out.sensorSets = {set.name};
+  out.path = state_->experiment.filters[static_cast<std::size_t>(plan.filter)].path + "/overrides/tuned";
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const int k = plan.parameters[i].sensor;
+    if (k < 0) out.parameters[plan.parameters[i].key] = values[i];
+    else out.stdScale[set.sensors[static_cast<std::size_t>(k)].label] = {values[i]};
+  }
   return out;
 }
 
@@ -66,18 +73,9 @@ double score(const TuneObjective& objective, const RunResult& r) {
 }  // namespace
 
 TuneEvaluation TuneEvaluator::evaluate(const std::vector<double>& values, const std::vector<RunSpec>& runs,
-                                       const nlohmann::json* base) {
+                                       const TuningOverride* base) {
   State& s = *state_;
-  auto& filter = s.experiment.filters[static_cast<std::size_t>(s.plan.filter)];
-  auto& set = s.experiment.sensorSets[static_cast<std::size_t>(s.plan.sensorSet)];
-  TuningOverride tuning;
-  tuning.sensorSets = {set.name};
-  tuning.parameters = parametersJson(values, base);
-  tuning.path = filter.path + "/overrides/tuned";
-  filter.overrides = {tuning};
-  for (std::size_t i = 0; i < values.size(); ++i)
-    if (s.plan.parameters[i].sensor >= 0)
-      set.sensors[static_cast<std::size_t>(s.plan.parameters[i].sensor)].stdScale = {values[i]};
+  s.experiment.filters[static_cast<std::size_t>(s.plan.filter)].overrides = {overrideOf(values, base)};
 
   StudyOptions options;
   options.jobs = s.jobs;

@@ -101,6 +101,19 @@ double stdScaleStart(const SensorEntry& sensor) {
                    sensor.path + "/std_scale); tuning searches one value for all its channels");
 }
 
+/// The start of each searched κ from the override's std_scale, where it has one for the sensor.
+void startFromOverrideScale(const SensorSetEntry& set, const TuningOverride& o, std::vector<TuneParameter>& parameters) {
+  for (auto& p : parameters) {
+    if (p.sensor < 0) continue;
+    SensorEntry sensor = set.sensors[static_cast<std::size_t>(p.sensor)];
+    const auto own = o.stdScale.find(sensor.label);
+    if (own == o.stdScale.end()) continue;
+    sensor.stdScale = own->second;
+    sensor.path = o.path;
+    p.start = stdScaleStart(sensor);
+  }
+}
+
 std::vector<TuneParameter> searchedParameters(const Experiment& e, const TunePlan& plan, const FilterFacts& facts) {
   const auto& options = plan.options;
   const auto& set = e.sensorSets[static_cast<std::size_t>(plan.sensorSet)];
@@ -235,15 +248,18 @@ TunePlan planTuning(const Experiment& e, const TuneOptions& options) {
 
   const auto& setName = e.sensorSets[static_cast<std::size_t>(plan.sensorSet)].name;
   const TuningOverride* existing = filter.overrideFor(setName);
-  plan.startParameters = nlohmann::json::object();
-  if (existing != nullptr && !options.referenceTuning) plan.startParameters = existing->parameters;
+  if (existing != nullptr && !options.referenceTuning) {
+    plan.start = *existing;
+    startFromOverrideScale(e.sensorSets[static_cast<std::size_t>(plan.sensorSet)], *existing, plan.parameters);
+  }
   if (existing != nullptr && options.referenceTuning) {
     const FilterFacts tuned = filterFacts(e, plan.filter, plan.sensorSet, false);
+    std::vector<TuneParameter> handFound = plan.parameters;
+    startFromOverrideScale(e.sensorSets[static_cast<std::size_t>(plan.sensorSet)], *existing, handFound);
     std::vector<double> values;
-    for (const auto& p : plan.parameters)
-      values.push_back(p.sensor >= 0 ? p.start : resolvedValue(tuned.resolved, p.key));
+    for (const auto& p : handFound) values.push_back(p.sensor >= 0 ? p.start : resolvedValue(tuned.resolved, p.key));
     plan.overrideValues = values;
-    plan.overrideParameters = existing->parameters;
+    plan.handFound = *existing;
   }
 
   // A recorded log is one realisation: its readings do not depend on the seed.

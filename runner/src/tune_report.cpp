@@ -58,6 +58,14 @@ std::string cell(const TuneEvaluation* e) {
          std::to_string(bad) + " of " + std::to_string(e->runs) + " runs failed)";
 }
 
+/// tuned.json's "override": an entry of the filter's "overrides", ready to paste.
+nlohmann::json overrideJson(const TuningOverride& o, const std::string& set, const nlohmann::json& parameters) {
+  nlohmann::json out = {{"sensor_sets", {set}}, {"parameters", parameters}};
+  for (const auto& [label, scale] : o.stdScale)
+    out["std_scale"][label] = scale.size() == 1 ? nlohmann::json(scale[0]) : nlohmann::json(scale);
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json tunedJson(const TuneOutcome& o) {
@@ -93,7 +101,7 @@ nlohmann::json tunedJson(const TuneOutcome& o) {
       {"plugin", o.experiment->filters[static_cast<std::size_t>(plan.filter)].plugin},
       {"sensor_set", set.name},
       {"complete", o.complete},
-      {"override", {{"sensor_sets", {set.name}}, {"parameters", o.parameters}}},
+      {"override", overrideJson(o.foundOverride, set.name, o.parameters)},
       {"parameters", o.parameters},
       {"objective", objective},
       {"searched", searched},

@@ -223,6 +223,28 @@ TEST_CASE("errors: a std_scale (kappa) that is not positive or does not fit the 
           {"bad.json: /sensor_sets/0/sensors/0/std_scale: expected 1 value (the sensor has 1 channel), got 2 values"});
 }
 
+TEST_CASE("errors: an override's std_scale for no sensor of its sets, not positive, or not fitting the channels",
+          "[runner][errors]") {
+  const auto withOverride = [](const json& override) {
+    json study = smallStudy();
+    study["filters"][0]["overrides"] = json::array({override});
+    return study;
+  };
+  refused(withOverride(json::parse(R"({"sensor_sets": ["gyro coupler"], "std_scale": {"gyroscope:coupler": 0}})")),
+          {"bad.json: /filters/0/overrides/0/std_scale/gyroscope:coupler: expected a positive number or an array"});
+  refused(withOverride(json::parse(R"({"sensor_sets": ["gyro coupler"], "std_scale": {"gyroscope:couple": 2}})")),
+          {"bad.json: /filters/0/overrides/0/std_scale: expected the label of a sensor of set \"gyro coupler\" "
+           "(\"gyroscope:coupler\"), got \"gyroscope:couple\"; did you mean \"gyroscope:coupler\"?"});
+  refused(withOverride(json::parse(R"({"sensor_sets": ["gyro coupler"], "std_scale": {"gyroscope:coupler": [1, 2]}})")),
+          {"bad.json: /filters/0/overrides/0/std_scale/gyroscope:coupler: expected 1 value (the sensor has 1 "
+           "channel), got 2 values"});
+  refused(withOverride(json::parse(R"({"sensor_sets": ["gyro coupler"], "std_scale": []})")),
+          {"bad.json: /filters/0/overrides/0/std_scale: expected an object {\"<sensor label>\": κ, ...}"});
+  refused(withOverride(json::parse(R"({"sensor_sets": ["gyro coupler"]})")),
+          {"bad.json: /filters/0/overrides/0/parameters: missing required key (expected an object of filter "
+           "parameters, or a \"std_scale\")"});
+}
+
 TEST_CASE("errors: an unknown model, sensor or filter plugin, with the nearest name", "[runner][errors]") {
   json model = smallStudy();
   model["model"]["plugin"] = "furbar";

@@ -338,6 +338,40 @@ TEST_CASE("gate_chi2: read, validated, passed to the filter", "[runner][features
   CHECK(b["rmse"]["position"] != a["rmse"]["position"]);
 }
 
+TEST_CASE("an override's std_scale: that filter's kappa there, the others' unchanged, --reference-tuning ignores it",
+          "[runner][features]") {
+  Sandbox box;
+  json plain = smallStudy();
+  plain["sensor_sets"].erase(1);
+  plain["repetitions"] = 1;
+  plain["duration"] = 0.5;
+  box.write("plain.json", plain);
+  json sensorKappa = plain;
+  sensorKappa["sensor_sets"][0]["sensors"][0]["std_scale"] = 3;
+  box.write("sensor.json", sensorKappa);
+  json overridden = plain;
+  overridden["filters"][0]["overrides"] =
+      json::parse(R"([{"sensor_sets": ["gyro coupler"], "std_scale": {"gyroscope:coupler": 3}}])");
+  box.write("override.json", overridden);
+  for (const char* name : {"plain", "sensor", "override"})
+    REQUIRE(box.run(std::string("run ") + name + ".json --out " + name + " --jobs 1").exitCode == 0);
+  REQUIRE(box.run("run override.json --reference-tuning --out reference --jobs 1").exitCode == 0);
+  const auto runs = [&](const char* folder) { return withoutTiming(readJson(box.work / folder / "results.json"))["runs"]; };
+  const json a = runs("plain"), b = runs("sensor"), c = runs("override"), d = runs("reference");
+  REQUIRE(c.size() == 2);
+  CHECK(c[0]["filter"] == "errorEKF");
+  CHECK(c[0]["rmse"] == b[0]["rmse"]);  // errorEKF: kappa 3, as if the sensor said so
+  CHECK(c[0]["rmse"] != a[0]["rmse"]);
+  CHECK(c[0]["tuning"] == "override");
+  CHECK(c[1]["rmse"] == a[1]["rmse"]);  // DEKF keeps the sensor's kappa 1
+  CHECK(d[0]["rmse"] == a[0]["rmse"]);
+  CHECK(contains(readFile(box.work / "override/report.md"), "| gyro coupler | std_scale {\"gyroscope:coupler\":3.0} |"));
+  // The resolved experiment in manifest.json carries it: merge reads the study back.
+  REQUIRE(box.run("merge override --out merged").exitCode == 0);
+  CHECK(readJson(box.work / "merged/manifest.json")["experiment"]["filters"][0]["overrides"][0]["std_scale"] ==
+        json{{"gyroscope:coupler", 3.0}});
+}
+
 TEST_CASE("sensor labels and log columns", "[runner][features]") {
   const json document = json::parse(R"({
     "name": "labels", "dt": 0.01, "duration": 1, "model": {"plugin": "m"},

@@ -48,6 +48,15 @@ TEST_CASE("tune finds the generator's measurement sigma by the NIS objective, wi
   const double kappa = tuned["sensors"]["encoder:crank"]["std_scale"].get<double>();
   CHECK(kappa > 1.8);
   CHECK(kappa < 2.2);
+  // The override carries the kappa too, for DEKF alone: pasted, the study validates and DEKF's
+  // NIS there is the tuned one.
+  CHECK(tuned["override"]["std_scale"]["encoder:crank"].get<double>() == kappa);
+  json pasted = knownSigmaStudy();
+  pasted["filters"][0]["overrides"] = json::array({tuned["override"]});
+  box.write("pasted.json", pasted);
+  REQUIRE(box.run("run pasted.json --out pasted --jobs 1").exitCode == 0);
+  const json pastedRuns = readJson(box.work / "pasted/results.json")["runs"];
+  CHECK(pastedRuns[0]["tuning"] == "override");
   CHECK(tuned["complete"] == true);
   CHECK(tuned["evaluations"].get<int>() <= 30);
   CHECK(tuned["objective"]["name"] == "nis");
@@ -63,7 +72,7 @@ TEST_CASE("tune finds the generator's measurement sigma by the NIS objective, wi
   CHECK(contains(report, "| tuned |"));
   CHECK(contains(report, "held-out seeds"));
   CHECK(readJson(box.work / "out/manifest.json")["tune"]["objective"] == "nis");
-  CHECK(box.files() == std::vector<std::string>{"known.json", "out"});
+  CHECK(box.files() == std::vector<std::string>{"known.json", "out", "pasted", "pasted.json"});
 }
 
 TEST_CASE("tune writes the same tuned.json bits at --jobs 1 and 2", "[runner][tune]") {

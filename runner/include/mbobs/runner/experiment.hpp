@@ -5,6 +5,7 @@
 /// What needs the plugins (names, bodies, parameters) is checked by validateObjects()
 /// (instantiate.hpp).
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,9 @@ struct SensorSetEntry {
 struct TuningOverride {
   std::vector<std::string> sensorSets;
   nlohmann::json parameters = nlohmann::json::object();
+  /// κ per sensor label ("std_scale": one value, or one per channel) for this filter on these
+  /// sets, in place of the sensor entry's own std_scale (which the other filters keep).
+  std::map<std::string, std::vector<double>> stdScale;
   std::string note;
   std::string path;
 };

@@ -51,8 +51,10 @@ public:
   std::vector<std::string> logColumns(const SensorSet& sensors, int set) const;
   /// makeFilterSetup with κ, the gates and the filter's parameters of (filter, set).
   FilterSetup filterSetup(const Model& filterModel, const SensorSet& filterSensors, int filter, int set) const;
-  /// κ for every channel of `sensors` (built from set `set`).
-  Eigen::VectorXd stdScale(const SensorSet& sensors, int set) const;
+  /// κ for every channel of `sensors` (built from set `set`): the sensor entries' std_scale,
+  /// and with `filter` ≥ 0 its override's std_scale on the set in their place (unless
+  /// --reference-tuning). InputError where a κ has neither 1 value nor one per channel.
+  Eigen::VectorXd stdScale(const SensorSet& sensors, int set, int filter = -1) const;
   /// The filter's parameters on sensor set `set`: its own, with the override's keys replacing
   /// them unless referenceTuning.
   nlohmann::json filterParameters(int filter, int set) const;

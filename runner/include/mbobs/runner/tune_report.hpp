@@ -19,7 +19,8 @@ struct TuneOutcome {
   const TunePlan* plan = nullptr;
   const TuneSearchResult* search = nullptr;
   std::vector<double> start, found;  ///< values in the order of plan->parameters
-  nlohmann::json parameters, sensors;  ///< the found values as an override / sensor κ
+  TuningOverride foundOverride;          ///< the found values as an override (parameters, std_scale)
+  nlohmann::json parameters, sensors;  ///< its parameters / the found κ as sensor entries' std_scale
   /// On the held-out seeds: the start, the found values, the set's hand-found override (if the
   /// plan has one); absent when not run (a log, --held-out 0, an interruption).
   std::optional<TuneEvaluation> heldOutBefore, heldOutAfter, heldOutOverride;

@@ -79,13 +79,13 @@ struct TunePlan {
   int filter = 0, sensorSet = 0;
   std::vector<TuneParameter> parameters;
   std::vector<RunSpec> tuningRuns, heldOutRuns;
-  /// The override keys written beside the searched ones: the set's override (its other keys,
-  /// e.g. riccati_substeps), or none with referenceTuning.
-  nlohmann::json startParameters;
+  /// The override keys and κ written beside the searched ones: the set's override (its other
+  /// keys, e.g. riccati_substeps, and its std_scale), or none with referenceTuning.
+  TuningOverride start;
   /// The set's hand-found override (with referenceTuning, when the filter has one there): its
   /// values of the searched keys, scored on the held-out seeds beside the tuned ones.
   std::optional<std::vector<double>> overrideValues;
-  nlohmann::json overrideParameters;  ///< that override's parameters (all its keys)
+  TuningOverride handFound;  ///< that override (all its keys and κ)
 };
 
 /// Checks `options` against `experiment` and the plugins; InputError naming the option (or the
@@ -116,11 +116,13 @@ public:
   TuneEvaluator(const TuneEvaluator&) = delete;
   TuneEvaluator& operator=(const TuneEvaluator&) = delete;
 
-  /// `base`: the override keys beside the searched ones (default TunePlan::startParameters).
+  /// `base`: the override keys and κ beside the searched ones (default TunePlan::start). The
+  /// searched κ go into the filter's override, so no other filter's κ changes.
   TuneEvaluation evaluate(const std::vector<double>& values, const std::vector<RunSpec>& runs,
-                          const nlohmann::json* base = nullptr);
-  /// The filter parameters (override keys) and sensor κ of `values`, ready to paste.
-  nlohmann::json parametersJson(const std::vector<double>& values, const nlohmann::json* base = nullptr) const;
+                          const TuningOverride* base = nullptr);
+  /// The override of `values` (sensor set, parameters, std_scale), ready to paste.
+  TuningOverride overrideOf(const std::vector<double>& values, const TuningOverride* base = nullptr) const;
+  /// The sensor κ of `values`, to write as the sensor entries' std_scale instead (every filter).
   nlohmann::json sensorsJson(const std::vector<double>& values) const;
 
 private:
