@@ -30,14 +30,16 @@ GroundTruth simulateGroundTruth(const Model& truthModel, const Model& filterMode
   GroundTruth out;
   out.dt = dt;
   // By position, not by address: the same model may be passed as both (no model error).
-  for (int which = 0; which < 2; ++which) {
-    const Model& model = which == 0 ? truthModel : filterModel;
-    Kinematics kinematics(model);
-    const State initial = initialState(model, kinematics);
-    auto stepper = makeGroundTruthStepper(model, formulation);
-    (which == 0 ? out.truth : out.uncorrected) = simulate(model, *stepper, initial, duration, dt);
-  }
+  out.truth = simulateAsGroundTruth(truthModel, duration, dt, formulation);
+  out.uncorrected = simulateAsGroundTruth(filterModel, duration, dt, formulation);
   return out;
+}
+
+Trajectory simulateAsGroundTruth(const Model& model, double duration, double dt, const std::string& formulation) {
+  Kinematics kinematics(model);
+  const State initial = initialState(model, kinematics);
+  auto stepper = makeGroundTruthStepper(model, formulation);
+  return simulate(model, *stepper, initial, duration, dt);
 }
 
 std::vector<Measurement> synthesizeMeasurements(const SensorSet& sensors,

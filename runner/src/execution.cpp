@@ -11,12 +11,10 @@
 
 #include "mbobs/error.hpp"
 #include "thread_start.hpp"
-#include "mbobs/dynamics.hpp"
-#include "mbobs/kinematics.hpp"
+#include "mbobs/estimation.hpp"
 #include "mbobs/runner/instantiate.hpp"
 #include "mbobs/runner/output_history.hpp"
 #include "mbobs/runner/recorded_log.hpp"
-#include "mbobs/simulation.hpp"
 
 namespace mbobs::runner {
 // Named, not anonymous: StudySession::State holds one, and in a unity batch a class with external
@@ -72,10 +70,7 @@ private:
     }
     GroundTruth g;
     g.dt = e.dt;
-    Kinematics kinematics(*bad);
-    const State initial = initialState(*bad, kinematics);
-    auto stepper = makeGroundTruthStepper(*bad, e.truthFormulation);
-    g.uncorrected = simulate(*bad, *stepper, initial, e.duration, e.dt);
+    g.uncorrected = simulateAsGroundTruth(*bad, e.duration, e.dt, e.truthFormulation);
     if (replay_->hasTruth) {
       g.truth = replay_->truth;
     } else {  // nothing to score against: NaN, so no figure can pass for one

@@ -366,6 +366,14 @@ const TuningOverride* FilterEntry::overrideFor(const std::string& sensorSet) con
   return nullptr;
 }
 
+json stdScaleToJson(const std::vector<double>& scale) { return scale.size() == 1 ? json(scale[0]) : json(scale); }
+
+json TuningOverride::stdScaleJson() const {
+  json out = json::object();
+  for (const auto& [label, scale] : stdScale) out[label] = stdScaleToJson(scale);
+  return out;
+}
+
 json SensorEntry::truthSideParameters() const {
   json out = parameters;
   if (truthParameters.is_object()) out.merge_patch(truthParameters);
@@ -647,8 +655,7 @@ json Experiment::toJson() const {
     for (const auto& sensor : s.sensors) {
       json item = sensor.parameters;
       item["plugin"] = sensor.plugin;
-      if (sensor.stdScale.size() == 1) item["std_scale"] = sensor.stdScale[0];
-      else if (!sensor.stdScale.empty()) item["std_scale"] = sensor.stdScale;
+      if (!sensor.stdScale.empty()) item["std_scale"] = stdScaleToJson(sensor.stdScale);
       if (sensor.truthParameters.is_object()) item["truth_parameters"] = sensor.truthParameters;
       item["label"] = sensor.label;
       if (!sensor.logColumns.empty()) {
@@ -673,8 +680,7 @@ json Experiment::toJson() const {
       json overrides = json::array();
       for (const auto& o : f.overrides) {
         json entry = {{"sensor_sets", o.sensorSets}, {"parameters", o.parameters}};
-        for (const auto& [label, scale] : o.stdScale)
-          entry["std_scale"][label] = scale.size() == 1 ? json(scale[0]) : json(scale);
+        if (!o.stdScale.empty()) entry["std_scale"] = o.stdScaleJson();
         if (!o.note.empty()) entry["note"] = o.note;
         overrides.push_back(entry);
       }

@@ -9,10 +9,8 @@
 #include <set>
 
 #include "mbobs/csv_table.hpp"
-#include "mbobs/dynamics.hpp"
 #include "mbobs/error.hpp"
 #include "mbobs/estimation.hpp"
-#include "mbobs/kinematics.hpp"
 #include "mbobs/runner/grid.hpp"
 
 namespace mbobs::runner {
@@ -214,15 +212,9 @@ ReplayLog readReplayLog(const StudyFactory& factory, const Model& truthModel, co
 std::string recordLogCsv(const StudyFactory& factory, int set, int repetition) {
   const Experiment& e = factory.experiment();
   const auto truth = factory.truthModel();
-  // The truth exactly as simulateGroundTruth makes it.
   GroundTruth groundTruth;
   groundTruth.dt = e.dt;
-  {
-    Kinematics kinematics(*truth);
-    const State initial = initialState(*truth, kinematics);
-    auto stepper = makeGroundTruthStepper(*truth, e.truthFormulation);
-    groundTruth.truth = simulate(*truth, *stepper, initial, e.duration, e.dt);
-  }
+  groundTruth.truth = simulateAsGroundTruth(*truth, e.duration, e.dt, e.truthFormulation);
   const auto sensors = factory.sensors(*truth, set, StudyFactory::Side::truth);
   const auto columns = factory.logColumns(sensors, set);
   const auto readings = synthesizeMeasurements(sensors, groundTruth, repetitionSeed(e.seed, repetition));

@@ -718,12 +718,7 @@ private:
         std::string sets;
         for (const auto& s : o.sensorSets) sets += (sets.empty() ? "" : ", ") + s;
         std::string parameters = o.parameters.empty() && !o.stdScale.empty() ? "" : o.parameters.dump();
-        if (!o.stdScale.empty()) {
-          nlohmann::json scales = nlohmann::json::object();
-          for (const auto& [label, scale] : o.stdScale)
-            scales[label] = scale.size() == 1 ? nlohmann::json(scale[0]) : nlohmann::json(scale);
-          parameters += (parameters.empty() ? "std_scale " : "; std_scale ") + scales.dump();
-        }
+        if (!o.stdScale.empty()) parameters += (parameters.empty() ? "std_scale " : "; std_scale ") + o.stdScaleJson().dump();
         out_ << "| " << md(f.name) << " | " << md(sets) << " | " << md(parameters) << " | " << md(o.note) << " |\n";
       }
   }

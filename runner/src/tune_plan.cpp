@@ -93,24 +93,21 @@ int sensorIndex(const SensorSetEntry& set, const std::string& label) {
                    joined(labels) + "), got '" + label + "'");
 }
 
-double stdScaleStart(const SensorEntry& sensor) {
-  if (sensor.stdScale.empty()) return 1.0;
-  if (std::all_of(sensor.stdScale.begin(), sensor.stdScale.end(), [&](double k) { return k == sensor.stdScale[0]; }))
-    return sensor.stdScale[0];
-  throw InputError("--params: std_scale:" + sensor.label + ": the sensor's std_scale differs per channel (" +
-                   sensor.path + "/std_scale); tuning searches one value for all its channels");
+/// The one κ `scale` gives every channel of sensor `label` (1 if none); `where` is its JSON path.
+double stdScaleStart(const std::vector<double>& scale, const std::string& label, const std::string& where) {
+  if (scale.empty()) return 1.0;
+  if (std::all_of(scale.begin(), scale.end(), [&](double k) { return k == scale[0]; })) return scale[0];
+  throw InputError("--params: std_scale:" + label + ": the std_scale differs per channel (" + where +
+                   "); tuning searches one value for all its channels");
 }
 
 /// The start of each searched κ from the override's std_scale, where it has one for the sensor.
 void startFromOverrideScale(const SensorSetEntry& set, const TuningOverride& o, std::vector<TuneParameter>& parameters) {
   for (auto& p : parameters) {
     if (p.sensor < 0) continue;
-    SensorEntry sensor = set.sensors[static_cast<std::size_t>(p.sensor)];
-    const auto own = o.stdScale.find(sensor.label);
-    if (own == o.stdScale.end()) continue;
-    sensor.stdScale = own->second;
-    sensor.path = o.path;
-    p.start = stdScaleStart(sensor);
+    const std::string& label = set.sensors[static_cast<std::size_t>(p.sensor)].label;
+    const auto own = o.stdScale.find(label);
+    if (own != o.stdScale.end()) p.start = stdScaleStart(own->second, label, o.path + "/std_scale/" + label);
   }
 }
 
@@ -134,7 +131,8 @@ std::vector<TuneParameter> searchedParameters(const Experiment& e, const TunePla
       p.sensor = sensorIndex(set, key.substr(std::string(kStdScalePrefix).size()));
       p.lower = kStdScaleLower;
       p.upper = kStdScaleUpper;
-      p.start = stdScaleStart(set.sensors[static_cast<std::size_t>(p.sensor)]);
+      const SensorEntry& sensor = set.sensors[static_cast<std::size_t>(p.sensor)];
+      p.start = stdScaleStart(sensor.stdScale, sensor.label, sensor.path + "/std_scale");
     } else {
       const auto it = std::find_if(facts.tunable.begin(), facts.tunable.end(), [&](const auto& t) { return t.key == key; });
       if (it == facts.tunable.end()) {

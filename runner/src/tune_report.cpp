@@ -61,8 +61,7 @@ std::string cell(const TuneEvaluation* e) {
 /// tuned.json's "override": an entry of the filter's "overrides", ready to paste.
 nlohmann::json overrideJson(const TuningOverride& o, const std::string& set, const nlohmann::json& parameters) {
   nlohmann::json out = {{"sensor_sets", {set}}, {"parameters", parameters}};
-  for (const auto& [label, scale] : o.stdScale)
-    out["std_scale"][label] = scale.size() == 1 ? nlohmann::json(scale[0]) : nlohmann::json(scale);
+  if (!o.stdScale.empty()) out["std_scale"] = o.stdScaleJson();
   return out;
 }
 

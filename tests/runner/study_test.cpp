@@ -348,16 +348,24 @@ TEST_CASE("a run out of memory beside others runs again alone, out of memory alo
   study["repetitions"] = 1;
   study["sensor_sets"].erase(1);
   study["timing_repetitions"] = 1;
-  study["filters"] = json::parse(R"([
-      {"name": "tight", "plugin": "scripted-filter", "parameters": {"out_of_memory_beside_others": true}},
-      {"name": "also tight", "plugin": "scripted-filter", "parameters": {"out_of_memory_beside_others": true}}])");
+  const std::string marks = (box.work / "marks.txt").string();  // a line per out-of-memory throw
+  const json tight = {{"out_of_memory_beside_others", true}, {"mark_file", marks}};
+  study["filters"] = json::array({json{{"name", "tight"}, {"plugin", "scripted-filter"}, {"parameters", tight}},
+                                  json{{"name", "also tight"}, {"plugin", "scripted-filter"}, {"parameters", tight}}});
   box.write("tight.json", study);
   const std::string plugins = "--plugins " + std::string(MBOBS_RUNNER_FIXTURE_DIR);
   const auto parallel = box.run(plugins + " run tight.json --out parallel --jobs 2");
   INFO(parallel.err);
   CHECK(parallel.exitCode == 0);
+  const auto marksIn = [&] {
+    const std::string text = fs::exists(box.work / "marks.txt") ? readFile(box.work / "marks.txt") : "";
+    return std::count(text.begin(), text.end(), '\n');
+  };
+  const auto thrown = marksIn();
+  CHECK(thrown >= 1);  // the two runs overlapped and at least one ran out of memory, then ran again
   const auto alone = box.run(plugins + " run tight.json --out alone --jobs 1");
   CHECK(alone.exitCode == 0);
+  CHECK(marksIn() == thrown);  // one at a time: never
   const json results = readJson(box.work / "parallel/results.json");
   REQUIRE(results["runs"].size() == 2);
   for (const auto& run : results["runs"]) CHECK(run["status"] == "ok");

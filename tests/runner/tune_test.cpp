@@ -48,15 +48,25 @@ TEST_CASE("tune finds the generator's measurement sigma by the NIS objective, wi
   const double kappa = tuned["sensors"]["encoder:crank"]["std_scale"].get<double>();
   CHECK(kappa > 1.8);
   CHECK(kappa < 2.2);
-  // The override carries the kappa too, for DEKF alone: pasted, the study validates and DEKF's
-  // NIS there is the tuned one.
+  // The override carries the kappa too, for DEKF alone: pasted into the study (whose seeds are
+  // the tuning seeds), DEKF's runs score the tuned objective again, mean |ln(NIS / channels)|.
   CHECK(tuned["override"]["std_scale"]["encoder:crank"].get<double>() == kappa);
   json pasted = knownSigmaStudy();
   pasted["filters"][0]["overrides"] = json::array({tuned["override"]});
   box.write("pasted.json", pasted);
   REQUIRE(box.run("run pasted.json --out pasted --jobs 1").exitCode == 0);
-  const json pastedRuns = readJson(box.work / "pasted/results.json")["runs"];
-  CHECK(pastedRuns[0]["tuning"] == "override");
+  double sum = 0.0;
+  int dekfRuns = 0;
+  const json pastedResults = readJson(box.work / "pasted/results.json");
+  for (const auto& run : pastedResults["runs"]) {
+    if (run["filter"] != "DEKF") continue;
+    CHECK(run["tuning"] == "override");
+    sum += std::abs(std::log(run["consistency"]["nis_mean"].get<double>() /
+                             run["consistency"]["nis_channels"].get<double>()));
+    ++dekfRuns;
+  }
+  REQUIRE(dekfRuns == 3);
+  CHECK(sum / dekfRuns == Approx(tuned["objective"]["after"].get<double>()).epsilon(1e-12));
   CHECK(tuned["complete"] == true);
   CHECK(tuned["evaluations"].get<int>() <= 30);
   CHECK(tuned["objective"]["name"] == "nis");

@@ -32,6 +32,10 @@ struct GroundTruth {
 MBOBS_VISIBLE GroundTruth simulateGroundTruth(const Model& truthModel, const Model& filterModel,
                                               double duration, double dt,
                                               const std::string& formulation = "matrixr");
+/// One model's trajectory as simulateGroundTruth makes it: from its initial state, by the
+/// stepper of `formulation` (for the truth alone, or a filter model against a recorded log).
+MBOBS_VISIBLE Trajectory simulateAsGroundTruth(const Model& model, double duration, double dt,
+                                              const std::string& formulation = "matrixr");
 /// The stepper simulateGroundTruth uses for `formulation` (for tools that simulate the truth alone).
 MBOBS_VISIBLE std::unique_ptr<TimeStepper> makeGroundTruthStepper(const Model& model,
                                                                   const std::string& formulation);

@@ -67,7 +67,13 @@ struct TuningOverride {
   std::map<std::string, std::vector<double>> stdScale;
   std::string note;
   std::string path;
+
+  /// "std_scale" as the experiment writes it: {"<label>": κ or [κ per channel], ...}.
+  nlohmann::json stdScaleJson() const;
 };
+
+/// A κ as the experiment writes it: one number, or an array of one per channel.
+nlohmann::json stdScaleToJson(const std::vector<double>& scale);
 
 struct FilterEntry {
   std::string name;    ///< label in the tables (unique), default the plugin name
