@@ -28,6 +28,14 @@ public:
 
 using Target = Outcome (*)(std::string_view input);
 
+/// True if `message` is one line with no control byte (docs/errors.md: every message is; a key
+/// or name quoted from the input shows its control bytes as \xNN).
+inline bool isOneLine(const std::string& message) {
+  for (const char c : message)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) return false;
+  return true;
+}
+
 /// The experiment reader: strict JSON (mbobs::parseStrictJson) then the experiment format
 /// (runner::parseExperiment) — the stage of `mbobs validate` before any plugin is loaded.
 /// For an accepted experiment: its resolved form (toJson) is itself a valid experiment that

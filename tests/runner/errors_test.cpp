@@ -537,7 +537,7 @@ TEST_CASE("errors: control bytes of a name from the file are shown as hexadecima
   Sandbox box;
   box.write("bad.json", study);
   const auto r = box.run("validate bad.json");
-  checkOneLineError(r, {"got \"gyro\\x1b]0;pwned\\x07 tab\""});
+  checkOneLineError(r, {"got \"gyro\\x1b]0;pwned\\x07\\x09tab\""});
   for (const char c : r.err) CHECK((static_cast<unsigned char>(c) >= 0x20 || c == '\n'));
   // The summary lines on stdout print the experiment's name the same way.
   json named = smallStudy();

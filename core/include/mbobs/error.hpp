@@ -1,6 +1,8 @@
 #pragma once
 /// Error types of mbobs. Every error a user can cause (bad input, unknown plugin, numerical
 /// failure) is reported as one of these, with a message that names the file, field or plugin.
+/// A message is always one line: control bytes in it (a newline in a JSON key, an escape in a
+/// name) are written as the four characters \xNN.
 #include <stdexcept>
 #include <string>
 

@@ -31,6 +31,7 @@ Outcome experimentReader(std::string_view input) {
   } catch (const mbobs::InputError& e) {
     const std::string message = e.what();
     requireExperiment(message.rfind(kJsonFile + ": ", 0) == 0, "a refusal that does not start with the file: " + message);
+    requireExperiment(isOneLine(message), "a refusal of more than one line or with a control byte: " + message);
     return Outcome::rejected;
   }
 

@@ -28,7 +28,7 @@ Outcome mechanismReader(std::string_view input) {
   } catch (const mbobs::InputError& e) {
     const std::string message = e.what();
     requireMechanism(message.rfind(std::string(kFile) + ": ", 0) == 0, "a refusal that does not name the file: " + message);
-    requireMechanism(message.find('\n') == std::string::npos, "a message of more than one line: " + message);
+    requireMechanism(isOneLine(message), "a refusal of more than one line or with a control byte: " + message);
     return Outcome::rejected;
   }
   const int n = mechanism.coordinateCount();

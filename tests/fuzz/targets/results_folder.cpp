@@ -53,7 +53,7 @@ Outcome resultsFolder(std::string_view input) {
     requireMerged(message.rfind("shard/manifest.json", 0) == 0 || message.rfind("shard/results.json", 0) == 0 ||
                       message.rfind("merge: ", 0) == 0,
                   "a refusal that names neither file nor merge: " + message);
-    requireMerged(message.find('\n') == std::string::npos, "a message of more than one line: " + message);
+    requireMerged(isOneLine(message), "a refusal of more than one line or with a control byte: " + message);
     return Outcome::rejected;
   }
 

@@ -23,6 +23,7 @@ Outcome sensorSpec(std::string_view input) {
   } catch (const mbobs::InputError& e) {
     const std::string message = e.what();
     requireSpec(message.rfind("sensor spec ", 0) == 0, "a refusal that does not quote the spec: " + message);
+    requireSpec(isOneLine(message), "a refusal of more than one line or with a control byte: " + message);
     return Outcome::rejected;
   }
   requireSpec(!spec.plugin.empty(), "an empty plugin name was accepted");
