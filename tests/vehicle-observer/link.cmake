@@ -10,3 +10,7 @@ target_compile_definitions(${MBOBS_TEST_TARGET} PRIVATE MBOBS_TEST_SOURCE_DIR="$
 foreach(plugin mbobs_CEKF mbobs_SCKF mbobs_DIEKFpm mbobs_DEKFprojections)
   add_dependencies(${MBOBS_TEST_TARGET} ${plugin})
 endforeach()
+# errorEKF_EJ and its direct twin on the car (exact_transition_test.cpp).
+foreach(plugin mbobs_errorEKF_EJ mbobs_Direct_eEKF_FJ)
+  add_dependencies(${MBOBS_TEST_TARGET} ${plugin})
+endforeach()
