@@ -6,6 +6,7 @@
 
 #include "mbobs/json_reader.hpp"
 #include "mbobs/json_text.hpp"
+#include "mbobs/text.hpp"
 #include "mechanism.hpp"
 
 namespace mbobs::models::planar {
@@ -120,7 +121,8 @@ public:
       root_.finish();
     } catch (const InputError& e) {  // the root's JSON path is empty: "FILE: unknown key ..."
       std::string message = e.what();
-      if (message.rfind(file_ + ": : ", 0) == 0) message.erase(file_.size(), 2);
+      const std::string file = escapeControlBytes(file_);  // as the message shows it
+      if (message.rfind(file + ": : ", 0) == 0) message.erase(file.size(), 2);
       throw InputError(message);
     }
     checkEveryPointOnABody();

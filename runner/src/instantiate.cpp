@@ -12,6 +12,7 @@
 #include "mbobs/kinematics.hpp"
 #include "mbobs/registry.hpp"
 #include "mbobs/simulation.hpp"
+#include "mbobs/text.hpp"
 
 namespace mbobs::runner {
 namespace {
@@ -116,7 +117,7 @@ SensorSet StudyFactory::sensors(const Model& model, int set, Side side) const {
         for (const auto& item : parameters.items()) {
           const std::string nearest = JsonReader::nearest(
               item.key(), {"std_scale", "plugin", "truth_parameters", "label", "log_columns", "gate_chi2"});
-          if (!nearest.empty() && what.find("unknown key '" + item.key() + "'") != std::string::npos &&
+          if (!nearest.empty() && what.find("unknown key '" + escapeControlBytes(item.key()) + "'") != std::string::npos &&
               what.find("did you mean") == std::string::npos)
             throw InputError(what + "; did you mean '" + nearest + "'? (read by mbobs, not by the sensor)");
         }

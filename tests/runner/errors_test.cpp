@@ -267,6 +267,9 @@ TEST_CASE("errors: a sensor parameter the sensor plugin does not know", "[runner
           {"bad.json: /sensor_sets/0/sensors/0: ", "unknown key 'sigm'", "did you mean 'sigma'?"});
   refused(sensor(smallStudy(), "std_scal", 2),
           {"bad.json: /sensor_sets/0/sensors/0: ", "unknown key 'std_scal'", "did you mean 'std_scale'?"});
+  // A control byte in the key is shown as \xNN, and mbobs still finds its own key for it.
+  refused(sensor(smallStudy(), "std_scal\te", 2),
+          {"bad.json: /sensor_sets/0/sensors/0: ", "unknown key 'std_scal\\x09e'", "did you mean 'std_scale'?"});
 }
 
 TEST_CASE("errors: a filter parameter the filter refuses", "[runner][errors]") {
