@@ -55,8 +55,7 @@ TuneBounds parseBounds(const std::string& text) {
   const auto equals = text.find('=');
   const auto colon = text.find(':', equals == std::string::npos ? 0 : equals);
   const auto fail = [&] {
-    throw InputError("--bounds: expected KEY=LO:HI (e.g. transition_noise_zpp=1e-4:10), got '" +
-                     escapeControlBytes(text) + "'");
+    throw InputError("--bounds: expected KEY=LO:HI (e.g. transition_noise_zpp=1e-4:10), got '" + text + "'");
   };
   if (equals == std::string::npos || equals == 0 || colon == std::string::npos) fail();
   TuneBounds b;

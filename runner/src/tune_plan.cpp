@@ -8,7 +8,6 @@
 #include "mbobs/json_reader.hpp"
 #include "mbobs/runner/instantiate.hpp"
 #include "mbobs/runner/tuning.hpp"
-#include "mbobs/text.hpp"
 
 namespace mbobs::runner {
 namespace {
@@ -283,8 +282,7 @@ std::string TuneObjective::name() const {
 TuneObjective TuneObjective::parse(const std::string& text, const std::string& option) {
   TuneObjective o;
   const auto fail = [&](const std::string& why) -> TuneObjective {
-    throw InputError(option + ": expected rmse, rmse:WP,WV,WA, output:NAME, nees or nis" + why + ", got '" +
-                     escapeControlBytes(text) + "'");
+    throw InputError(option + ": expected rmse, rmse:WP,WV,WA, output:NAME, nees or nis" + why + ", got '" + text + "'");
   };
   if (text == "rmse") return o;
   if (text == "nees" || text == "nis") {

@@ -34,8 +34,7 @@ std::optional<mbobs::CsvTable> read(std::string_view input, const mbobs::CsvSche
   } catch (const mbobs::InputError& e) {
     const std::string message = e.what();
     requireCsv(message.rfind(kCsvFile + ":", 0) == 0, "a refusal that does not start with the file: " + message);
-    requireCsv(std::none_of(message.begin(), message.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; }),
-            "a refusal with a control character (messages are one line): " + message);
+    requireCsv(isOneLine(message), "a refusal of more than one line or with a control byte: " + message);
     requireCsv(message.size() < 4096, "a refusal of " + std::to_string(message.size()) + " bytes");
     return std::nullopt;
   }

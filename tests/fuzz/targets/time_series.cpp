@@ -35,9 +35,7 @@ std::optional<mbobs::TimeSeries> readSeries(std::string_view input, const mbobs:
   } catch (const mbobs::InputError& e) {
     const std::string message = e.what();
     requireSeries(message.rfind(kSeriesFile + ":", 0) == 0, "a refusal that does not start with the file: " + message);
-    requireSeries(std::none_of(message.begin(), message.end(),
-                               [](char c) { return static_cast<unsigned char>(c) < 0x20; }),
-                  "a refusal with a control character (messages are one line): " + message);
+    requireSeries(isOneLine(message), "a refusal of more than one line or with a control byte: " + message);
     requireSeries(message.size() < 4096, "a refusal of " + std::to_string(message.size()) + " bytes");
     return std::nullopt;
   }
